@@ -1,0 +1,83 @@
+"""`exobench bench`: speed figures of the simulator, the model and the loops, saved as JSON."""
+
+from __future__ import annotations
+
+import os
+import platform
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+
+from exobench import __version__
+from exobench.experiments.stand import StandConfig, run_stand
+from exobench.robot.model import load_robot_model
+from exobench.robot.standing_posture import solve_standing_posture
+from exobench.sim.plant import MujocoPlant
+from exobench.sim.scene import build_scene
+
+
+def _median_per_call_us(function: Any, calls: int, repeats: int = 5) -> float:
+    """Median over ``repeats`` batches of the time per call [µs]."""
+    samples = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(calls):
+            function()
+        samples.append((time.perf_counter() - start) / calls * 1e6)
+    return float(np.median(samples))
+
+
+def mujoco_step_us(steps: int = 2000) -> float:
+    """Time of one ``mj_step`` of the standing scene (robot on the floor, servos on) [µs]."""
+    robot = load_robot_model()
+    plant = MujocoPlant(build_scene(robot), solve_standing_posture(robot).q, record_truth=False)
+    model, data = plant.model, plant.data
+    for _ in range(200):
+        mujoco.mj_step(model, data)
+    return _median_per_call_us(lambda: mujoco.mj_step(model, data), steps)
+
+
+def pinocchio_rnea_us(calls: int = 5000, seed: int = 0) -> float:
+    """Time of one Pinocchio RNEA call from Python, random state, free-flyer JVRC-1 [µs]."""
+    robot = load_robot_model()
+    model, data = robot.pinocchio, robot.create_data()
+    rng = np.random.default_rng(seed)
+    lower, upper = robot.joint_position_limits()
+    q = robot.configuration(rng.uniform(lower, upper), np.zeros(3))
+    v = rng.normal(size=robot.nv)
+    a = rng.normal(size=robot.nv)
+    return _median_per_call_us(lambda: pin.rnea(model, data, q, v, a), calls)
+
+
+def stand_realtime_factor(duration_s: float = 10.0) -> float:
+    """Real-time factor of the `sim stand` loop (5 ms servo loop, truth logged)."""
+    with tempfile.TemporaryDirectory(prefix="exobench-bench-") as tmp:
+        summary = run_stand(
+            StandConfig(duration_s=duration_s, snapshot=False),
+            Path(tmp) / "stand",
+            show_progress=False,
+        )
+    return float(summary["realtime_factor"])
+
+
+def run_bench() -> dict[str, Any]:
+    """All figures, with the machine they were measured on."""
+    return {
+        "exobench_version": __version__,
+        "machine": {
+            "platform": platform.platform(),
+            "processor": platform.processor() or platform.machine(),
+            "cpu_count": os.cpu_count(),
+            "python": platform.python_version(),
+            "mujoco": mujoco.__version__,
+            "pinocchio": pin.__version__,
+        },
+        "mujoco_step_us": mujoco_step_us(),
+        "pinocchio_rnea_us": pinocchio_rnea_us(),
+        "stand_realtime_factor": stand_realtime_factor(),
+    }

@@ -1,0 +1,166 @@
+"""The ``exobench`` command.
+
+Every `ExobenchError` becomes one line on stderr, ``exobench: error: <problem> (<fix>)``, and exit
+code 2; run directories are written atomically, so a failed command leaves no partial output.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+from exobench import __version__
+from exobench.errors import ExobenchError
+
+EXIT_USAGE = 2
+
+
+def _overlay(data: dict[str, Any], dotted: str, value: Any) -> None:
+    """Set ``data[a][b] = value`` for ``dotted = "a.b"``, creating mappings as needed."""
+    keys = dotted.split(".")
+    for key in keys[:-1]:
+        data = data.setdefault(key, {})
+    data[keys[-1]] = value
+
+
+def _cmd_robot_info(args: argparse.Namespace) -> int:
+    from exobench.io.config_file import load_config
+    from exobench.robot.description import RobotDescription, generic_description
+    from exobench.robot.info import describe_robot
+    from exobench.robot.jvrc1 import jvrc1_description
+    from exobench.robot.model import load_robot_model
+
+    if args.description is not None:
+        description = load_config(RobotDescription, args.description)
+    elif args.urdf is not None:
+        description = generic_description(args.urdf)
+    else:
+        description = jvrc1_description()
+    robot = load_robot_model(description, fixed_base=args.fixed_base)
+    print(describe_robot(robot))
+    return 0
+
+
+def _cmd_sim_stand(args: argparse.Namespace) -> int:
+    from exobench.experiments.stand import StandConfig, run_stand
+    from exobench.io.config_file import load_yaml_mapping, validate_config
+    from exobench.io.run_directory import check_new_run_directory
+
+    data = load_yaml_mapping(args.config) if args.config else {}
+    for key, value in (
+        ("duration_s", args.duration),
+        ("load_kg_per_wrist", args.load_kg_per_wrist),
+        ("sim.noise.seed", args.seed),
+        ("robot.urdf", args.urdf),
+    ):
+        if value is not None:
+            _overlay(data, key, str(value) if isinstance(value, Path) else value)
+    if args.no_snapshot:
+        data["snapshot"] = False
+    config = validate_config(StandConfig, data, str(args.config or "options"))
+    check_new_run_directory(args.out, args.overwrite)
+    summary = run_stand(config, args.out, overwrite=args.overwrite, show_progress=not args.quiet)
+    keys = ("fell", "com_drift_m", "mujoco_warnings", "foot_force_weight_error_pct")
+    print(json.dumps({k: summary[k] for k in keys}))
+    if summary.get("snapshot") is None and config.snapshot:
+        print(f"snapshot skipped: {summary.get('snapshot_skipped', 'no GL')}", file=sys.stderr)
+    print(f"run directory: {args.out}")
+    return 0
+
+
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from exobench.bench import run_bench
+    from exobench.io.run_directory import write_json
+
+    if args.out.parent and not args.out.parent.exists():
+        raise ExobenchError(f"folder {args.out.parent} does not exist", hint="create it first")
+    results = run_bench()
+    tmp = args.out.with_name(f".{args.out.name}.partial")
+    write_json(tmp, results)
+    tmp.replace(args.out)
+    print(json.dumps(results, indent=2))
+    return 0
+
+
+def _cmd_config_schema(args: argparse.Namespace) -> int:
+    from exobench.experiments.stand import StandConfig
+
+    schemas = {"stand": StandConfig}
+    print(json.dumps(schemas[args.experiment].model_json_schema(), indent=2))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``exobench`` command."""
+    parser = argparse.ArgumentParser(
+        prog="exobench",
+        description="Measure what a wearable assistive device does, on a humanoid robot "
+        "that reproduces human motion (simulated: MuJoCo + JVRC-1).",
+    )
+    parser.add_argument("--version", action="version", version=f"exobench {__version__}")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND")
+    commands.required = True
+
+    robot = commands.add_parser("robot", help="inspect the robot model")
+    robot_commands = robot.add_subparsers(dest="robot_command", metavar="COMMAND")
+    robot_commands.required = True
+    info = robot_commands.add_parser(
+        "info", help="print joints, limits, masses, frames and sensors of a robot"
+    )
+    info.add_argument("--urdf", type=Path, help="a URDF (default: the bundled JVRC-1)")
+    info.add_argument(
+        "--description", type=Path, help="a YAML robot description (groups, frames, soles)"
+    )
+    info.add_argument("--fixed-base", action="store_true", help="load with a fixed base")
+    info.set_defaults(handler=_cmd_robot_info)
+
+    sim = commands.add_parser("sim", help="run the simulated robot")
+    sim_commands = sim.add_subparsers(dest="sim_command", metavar="COMMAND")
+    sim_commands.required = True
+    stand = sim_commands.add_parser(
+        "stand",
+        help="hold the standing posture (knees slightly bent) and write a run directory",
+        description="Hold the standing posture and write a run directory: config.yaml, "
+        "timeseries.csv, truth.csv, summary.json, stand.png and snapshot.png.",
+    )
+    stand.add_argument("--config", type=Path, help="a YAML stand config (see config-schema)")
+    stand.add_argument("--duration", type=float, help="simulated time [s] (default 10)")
+    stand.add_argument("--load-kg-per-wrist", type=float, help="mass held at each wrist [kg]")
+    stand.add_argument("--seed", type=int, help="sensor noise seed")
+    stand.add_argument("--urdf", type=Path, help="another URDF with JVRC-1's joint names")
+    stand.add_argument("--no-snapshot", action="store_true", help="skip the rendered PNG")
+    stand.add_argument("--out", type=Path, required=True, help="run directory to create")
+    stand.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
+    stand.add_argument("--quiet", action="store_true", help="no progress bar")
+    stand.set_defaults(handler=_cmd_sim_stand)
+
+    bench = commands.add_parser("bench", help="measure simulator, model and loop speed; save JSON")
+    bench.add_argument("--out", type=Path, required=True, help="JSON file to write")
+    bench.set_defaults(handler=_cmd_bench)
+
+    schema = commands.add_parser("config-schema", help="print the JSON schema of a config")
+    schema.add_argument("experiment", nargs="?", default="stand", choices=["stand"])
+    schema.set_defaults(handler=_cmd_config_schema)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; return the exit code."""
+    args = build_parser().parse_args(argv)
+    handler: Callable[[argparse.Namespace], int] = args.handler
+    try:
+        return handler(args)
+    except ExobenchError as error:
+        print(f"exobench: error: {error.one_line()}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print("exobench: interrupted; no partial output was kept", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

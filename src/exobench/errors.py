@@ -1,0 +1,83 @@
+"""The exception hierarchy: every error exobench raises on purpose derives from `ExobenchError`.
+
+Each exception carries a one-line message that names the problem and, through `hint`, what to do
+about it. The CLI prints ``error: <message> (<hint>)`` and exits with code 2.
+"""
+
+from __future__ import annotations
+
+
+class ExobenchError(Exception):
+    """Root of all exobench errors.
+
+    Args:
+        message: What went wrong, in one line.
+        hint: What the user can do about it, in one line (optional).
+    """
+
+    def __init__(self, message: str, hint: str | None = None) -> None:
+        super().__init__(message)
+        self.message = message
+        self.hint = hint
+
+    def __str__(self) -> str:
+        return self.one_line()
+
+    def one_line(self) -> str:
+        """The message and the hint on one line, as the CLI prints them."""
+        text = " ".join(self.message.split())
+        if self.hint:
+            text += f" ({' '.join(self.hint.split())})"
+        return text
+
+
+class ConfigError(ExobenchError):
+    """A configuration file or option is malformed, has unknown keys or invalid values."""
+
+
+class InvalidParameterError(ConfigError):
+    """A numeric parameter is out of its valid range (a negative mass, a zero time step, ...)."""
+
+
+class RobotModelError(ExobenchError):
+    """The robot description cannot be loaded or is inconsistent."""
+
+
+class URDFNotFoundError(RobotModelError):
+    """The URDF file does not exist."""
+
+
+class MeshNotFoundError(RobotModelError):
+    """A mesh referenced by the URDF cannot be found."""
+
+
+class UnknownJointError(RobotModelError):
+    """A joint name is not in the robot model."""
+
+
+class UnknownFrameError(RobotModelError):
+    """A frame or link name is not in the robot model."""
+
+
+class SimulationError(ExobenchError):
+    """The simulation diverged or could not be built."""
+
+
+class RunDirectoryError(ExobenchError):
+    """A run directory cannot be written (exists already, not writable, ...)."""
+
+
+def format_choices(names: list[str] | tuple[str, ...], limit: int = 12) -> str:
+    """Format a list of valid names for an error message, shortened past ``limit`` entries.
+
+    Args:
+        names: The valid names.
+        limit: How many names to show before eliding the rest.
+
+    Returns:
+        A comma-separated list, e.g. ``"a, b, c, ... (40 in all)"``.
+    """
+    shown = ", ".join(names[:limit])
+    if len(names) > limit:
+        shown += f", ... ({len(names)} in all)"
+    return shown

@@ -1,0 +1,1 @@
+"""Experiments: configs validated from YAML and the runs that write run directories."""

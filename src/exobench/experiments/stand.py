@@ -1,0 +1,205 @@
+"""`exobench sim stand`: the robot holds its standing posture, with optional loads at the wrists."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pydantic import Field
+
+from exobench.control.posture_hold import PostureHoldController
+from exobench.experiments.progress import progress_bar
+from exobench.experiments.robot_config import RobotConfig
+from exobench.io.config_file import StrictConfig
+from exobench.io.run_directory import run_directory, write_json, write_resolved_config
+from exobench.io.timeseries import write_timeseries_csv
+from exobench.robot.interface import Sensors
+from exobench.robot.model import RobotModel, load_robot_model
+from exobench.robot.point_mass import PointMass
+from exobench.robot.standing_posture import solve_standing_posture
+from exobench.sim.config import SimConfig
+from exobench.sim.fall_detection import detect_fall
+from exobench.sim.ground_truth import TRUTH_COLUMNS
+from exobench.sim.plant import MujocoPlant
+from exobench.sim.scene import build_scene
+from exobench.sim.snapshot import render_snapshot, scene_xml
+
+GRAVITY_M_S2 = 9.81
+
+
+class StandConfig(StrictConfig):
+    """A standing run.
+
+    Attributes:
+        duration_s: Simulated time [s].
+        load_kg_per_wrist: Mass held at each wrist [kg].
+        robot: The robot.
+        sim: The simulated world.
+        snapshot: Render a PNG of the final posture.
+    """
+
+    duration_s: float = Field(default=10.0, gt=0, le=3600)
+    load_kg_per_wrist: float = Field(default=0.0, ge=0, le=50)
+    robot: RobotConfig = RobotConfig()
+    sim: SimConfig = SimConfig()
+    snapshot: bool = True
+
+
+def wrist_loads(mass_kg: float) -> list[PointMass]:
+    """Point masses of ``mass_kg`` at each wrist (none for zero)."""
+    if mass_kg == 0.0:
+        return []
+    return [
+        PointMass("load_right_wrist", "right_wrist", mass_kg),
+        PointMass("load_left_wrist", "left_wrist", mass_kg),
+    ]
+
+
+def sensor_columns(robot: RobotModel) -> list[str]:
+    """CSV columns of one `Sensors` row (Eurobench-style names, SI units)."""
+    columns = ["time_s"]
+    columns += [f"jointAngles_{n}_rad" for n in robot.joint_names]
+    columns += [f"jointVelocities_{n}_rad_s" for n in robot.joint_names]
+    columns += [f"jointTorques_{n}_Nm" for n in robot.joint_names]
+    for side in robot.soles:
+        columns += [f"{side}FootWrench_f{a}_N" for a in "xyz"]
+        columns += [f"{side}FootWrench_m{a}_Nm" for a in "xyz"]
+    columns += [f"baseGyro_{a}_rad_s" for a in "xyz"]
+    columns += [f"baseAccelerometer_{a}_m_s2" for a in "xyz"]
+    return columns
+
+
+def sensor_row(sensors: Sensors) -> np.ndarray:
+    """One `Sensors` reading flattened in `sensor_columns` order."""
+    parts: list[np.ndarray] = [
+        np.array([sensors.time_s]),
+        sensors.joint_positions_rad,
+        sensors.joint_velocities_rad_s,
+        sensors.joint_torques_Nm,
+    ]
+    for wrench in sensors.foot_wrenches.values():
+        parts += [wrench.force_N, wrench.moment_Nm]
+    parts += [sensors.gyro_rad_s, sensors.accelerometer_m_s2]
+    return np.concatenate(parts)
+
+
+def run_stand(
+    config: StandConfig, out: Path, *, overwrite: bool = False, show_progress: bool = True
+) -> dict[str, Any]:
+    """Run the standing experiment and write its run directory.
+
+    Args:
+        config: The experiment.
+        out: The run directory to create.
+        overwrite: Replace ``out`` if it exists.
+        show_progress: Show a progress bar on stderr.
+
+    Returns:
+        The summary (also written as ``summary.json``).
+    """
+    robot = load_robot_model(
+        config.robot.resolve(),
+        fixed_base=config.sim.fixed_base,
+        point_masses=wrist_loads(config.load_kg_per_wrist),
+    )
+    with run_directory(out, overwrite) as partial:
+        scene = build_scene(robot, config.sim)
+        posture = solve_standing_posture(robot, config.robot.knee_bend_rad)
+        plant = MujocoPlant(scene, posture.q)
+        controller = PostureHoldController(robot.n_joints)
+        controller.reset(posture.joint_positions)
+        steps = round(config.duration_s / config.sim.control_period_s)
+        rows = []
+        start = time.perf_counter()
+        with progress_bar("sim stand", steps, enabled=show_progress) as advance:
+            for _ in range(steps):
+                sensors = plant.read()
+                rows.append(sensor_row(sensors))
+                plant.command(controller.step(sensors))
+                advance()
+        wall_s = time.perf_counter() - start
+        rows.append(sensor_row(plant.read()))
+        series = np.vstack(rows)
+        truth = plant.truth.as_array()
+
+        summary = stand_summary(robot, series, truth, wall_s, config)
+        summary["mujoco_warnings"] = plant.warning_count()
+        write_resolved_config(partial / "config.yaml", config)
+        write_timeseries_csv(partial / "timeseries.csv", sensor_columns(robot), series)
+        write_timeseries_csv(partial / "truth.csv", TRUTH_COLUMNS, truth)
+        plot_stand(partial / "stand.png", robot, series, truth)
+        if config.snapshot:
+            shot = render_snapshot(scene_xml(scene.spec), plant.data.qpos, partial / "snapshot.png")
+            summary["snapshot"] = shot.path.name if shot.path else None
+            summary["snapshot_backend"] = shot.backend
+            if shot.path is None:
+                summary["snapshot_skipped"] = shot.reason
+        write_json(partial / "summary.json", summary)
+    return summary
+
+
+def stand_summary(
+    robot: RobotModel,
+    series: np.ndarray,
+    truth: np.ndarray,
+    wall_s: float,
+    config: StandConfig,
+) -> dict[str, Any]:
+    """The figures of a standing run."""
+    col = {name: i for i, name in enumerate(TRUTH_COLUMNS)}
+    com = truth[:, [col["com_x_m"], col["com_y_m"]]]
+    drift = np.linalg.norm(com - com[0], axis=1)
+    columns = sensor_columns(robot)
+    fz = [columns.index(f"{side}FootWrench_fz_N") for side in robot.soles]
+    last_second = series[:, 0] >= series[-1, 0] - 1.0
+    foot_load = float(series[last_second][:, fz].sum(axis=1).mean())
+    weight = robot.total_mass_kg * GRAVITY_M_S2
+    torques = series[:, [columns.index(f"jointTorques_{n}_Nm") for n in robot.joint_names]]
+    fall = detect_fall(truth)
+    return {
+        "robot": robot.description.name,
+        "duration_s": config.duration_s,
+        "load_kg_per_wrist": config.load_kg_per_wrist,
+        "total_mass_kg": robot.total_mass_kg,
+        "fell": fall.fell,
+        "fall_time_s": fall.time_s,
+        "fall_reason": fall.reason,
+        "com_drift_m": float(drift.max()),
+        "foot_force_sum_last_1s_N": foot_load,
+        "weight_N": weight,
+        "foot_force_weight_error_pct": 100.0 * (foot_load - weight) / weight,
+        "max_abs_joint_torque_Nm": float(np.abs(torques).max()),
+        "wall_time_s": wall_s,
+        "realtime_factor": config.duration_s / wall_s,
+    }
+
+
+def plot_stand(path: Path, robot: RobotModel, series: np.ndarray, truth: np.ndarray) -> None:
+    """Plot centre-of-mass drift and foot loads over time."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    col = {name: i for i, name in enumerate(TRUTH_COLUMNS)}
+    columns = sensor_columns(robot)
+    fig, axes = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
+    com = truth[:, [col["com_x_m"], col["com_y_m"]]]
+    axes[0].plot(truth[:, 0], 1000 * (com[:, 0] - com[0, 0]), label="x (forward)")
+    axes[0].plot(truth[:, 0], 1000 * (com[:, 1] - com[0, 1]), label="y (left)")
+    axes[0].set_ylabel("CoM drift [mm]")
+    axes[0].legend(loc="upper right")
+    axes[0].set_title(f"{robot.description.name} standing, {robot.total_mass_kg:.1f} kg")
+    for side in robot.soles:
+        axes[1].plot(
+            series[:, 0], series[:, columns.index(f"{side}FootWrench_fz_N")], label=f"{side} F/T"
+        )
+    axes[1].axhline(robot.total_mass_kg * GRAVITY_M_S2, color="k", ls="--", lw=0.8, label="weight")
+    axes[1].set_ylabel("vertical force [N]")
+    axes[1].set_xlabel("time [s]")
+    axes[1].legend(loc="center right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)

@@ -1,0 +1,1 @@
+"""File formats, configuration files and run directories."""

@@ -1,0 +1,104 @@
+"""Typed configuration: a strict pydantic base and a YAML loader raising `ConfigError`.
+
+Every experiment is a YAML file validated into a frozen config object. Unknown keys are errors,
+so that a misspelt option never silently falls back to a default.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, TypeVar
+
+import yaml
+from pydantic import BaseModel, ConfigDict, ValidationError
+
+from exobench.errors import ConfigError
+
+ConfigT = TypeVar("ConfigT", bound="StrictConfig")
+
+
+class StrictConfig(BaseModel):
+    """Base of every config object: immutable, unknown keys rejected."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+def format_validation_error(error: ValidationError, source: str) -> str:
+    """Summarize a pydantic error in one line naming each bad key and why.
+
+    Args:
+        error: The validation error.
+        source: Where the data came from (a file name or "options").
+
+    Returns:
+        A single line such as ``"stand.yaml: sim.physics_dt_s: Input should be greater than 0"``.
+    """
+    parts = []
+    for item in error.errors():
+        location = ".".join(str(p) for p in item["loc"]) or "<root>"
+        if item["type"] == "extra_forbidden":
+            parts.append(f"unknown key '{location}'")
+        else:
+            parts.append(f"{location}: {item['msg']}")
+    return f"{source}: " + "; ".join(parts)
+
+
+def validate_config(model: type[ConfigT], data: dict[str, Any], source: str) -> ConfigT:
+    """Validate a plain mapping into ``model``, raising `ConfigError` on any problem.
+
+    Args:
+        model: The config class.
+        data: The mapping (from YAML or command-line options).
+        source: Where the data came from, for the message.
+
+    Returns:
+        The validated, frozen config.
+
+    Raises:
+        ConfigError: If a key is unknown or a value is invalid.
+    """
+    try:
+        return model.model_validate(data)
+    except ValidationError as error:
+        raise ConfigError(
+            format_validation_error(error, source),
+            hint="see `exobench config-schema` for the valid keys and ranges",
+        ) from None
+
+
+def load_yaml_mapping(path: Path) -> dict[str, Any]:
+    """Read a YAML file that must hold a mapping.
+
+    Args:
+        path: The file.
+
+    Returns:
+        The mapping (empty for an empty file).
+
+    Raises:
+        ConfigError: If the file is missing, is not valid YAML or is not a mapping.
+    """
+    if not path.is_file():
+        raise ConfigError(f"config file not found: {path}", hint="check the path")
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except yaml.YAMLError as error:
+        raise ConfigError(f"{path}: not valid YAML: {error}".splitlines()[0]) from None
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: the top level must be a mapping of keys to values")
+    return data
+
+
+def load_config(model: type[ConfigT], path: Path) -> ConfigT:
+    """Load and validate a YAML config file.
+
+    Args:
+        model: The config class.
+        path: The YAML file.
+
+    Returns:
+        The validated config.
+    """
+    return validate_config(model, load_yaml_mapping(path), str(path))

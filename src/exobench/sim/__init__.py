@@ -1,0 +1,1 @@
+"""The simulated world: MuJoCo scene, the plant behind the `Robot` protocol, ground truth."""

@@ -1,0 +1,153 @@
+"""Configuration of the simulated world: time steps, servos, joint dynamics, contacts, noise."""
+
+from __future__ import annotations
+
+from pydantic import Field, model_validator
+
+from exobench.io.config_file import StrictConfig
+
+
+class ServoGains(StrictConfig):
+    """Gains of one joint position servo, ``τ = clip(kp (q_ref − q) − kd q̇, ±effort limit)``.
+
+    Attributes:
+        kp_Nm_per_rad: Proportional gain [N·m/rad].
+        kd_Nms_per_rad: Derivative gain [N·m·s/rad].
+    """
+
+    kp_Nm_per_rad: float = Field(gt=0)
+    kd_Nms_per_rad: float = Field(ge=0)
+
+
+def _default_group_gains() -> dict[str, ServoGains]:
+    legs = ServoGains(kp_Nm_per_rad=3000.0, kd_Nms_per_rad=30.0)
+    arms = ServoGains(kp_Nm_per_rad=1000.0, kd_Nms_per_rad=10.0)
+    return {
+        "right_leg": legs,
+        "left_leg": legs,
+        "waist": legs,
+        "right_arm": arms,
+        "left_arm": arms,
+        "neck": ServoGains(kp_Nm_per_rad=300.0, kd_Nms_per_rad=3.0),
+        "right_hand": ServoGains(kp_Nm_per_rad=50.0, kd_Nms_per_rad=0.5),
+        "left_hand": ServoGains(kp_Nm_per_rad=50.0, kd_Nms_per_rad=0.5),
+    }
+
+
+class ServoConfig(StrictConfig):
+    """HRP-4-like high-gain joint position servos, saturated at the URDF effort limits.
+
+    The gains of a joint come from ``joints`` if it is listed there, else from the first group in
+    ``groups`` that contains it, else from ``default``.
+
+    Attributes:
+        default: Gains of joints in no listed group.
+        groups: Gains per joint group of the robot description.
+        joints: Gains per joint, overriding the groups.
+    """
+
+    default: ServoGains = ServoGains(kp_Nm_per_rad=1000.0, kd_Nms_per_rad=10.0)
+    groups: dict[str, ServoGains] = Field(default_factory=_default_group_gains)
+    joints: dict[str, ServoGains] = Field(default_factory=dict)
+
+
+class JointDynamics(StrictConfig):
+    """Passive dynamics of one joint as MuJoCo models it.
+
+    Attributes:
+        armature_kgm2: Reflected rotor inertia [kg·m²].
+        damping_Nms_per_rad: Viscous damping [N·m·s/rad].
+        frictionloss_Nm: Dry (Coulomb) friction [N·m].
+    """
+
+    armature_kgm2: float = Field(default=0.1, ge=0)
+    damping_Nms_per_rad: float = Field(default=0.5, ge=0)
+    frictionloss_Nm: float = Field(default=0.0, ge=0)
+
+
+class JointDynamicsConfig(StrictConfig):
+    """Joint dynamics for all joints, with per-joint overrides.
+
+    Attributes:
+        default: Dynamics of every joint not listed in ``joints``.
+        joints: Dynamics per joint name.
+    """
+
+    default: JointDynamics = JointDynamics()
+    joints: dict[str, JointDynamics] = Field(default_factory=dict)
+
+
+class ContactConfig(StrictConfig):
+    """Foot–floor contact.
+
+    Attributes:
+        friction: Sliding friction coefficient between soles and floor.
+        sole_thickness_m: Thickness of the box that models each sole [m].
+    """
+
+    friction: float = Field(default=1.0, gt=0)
+    sole_thickness_m: float = Field(default=0.01, gt=0)
+
+
+class NoiseConfig(StrictConfig):
+    """Additive white Gaussian sensor noise (standard deviations; 0 switches a channel off).
+
+    Attributes:
+        seed: Seed of the noise generator; the same seed gives the same noise.
+        encoder_rad: Joint position noise [rad].
+        joint_velocity_rad_s: Joint velocity noise [rad/s].
+        joint_torque_Nm: Joint torque ("current sensor") noise [N·m].
+        force_N: Foot F/T force noise [N].
+        moment_Nm: Foot F/T moment noise [N·m].
+        gyro_rad_s: Base gyro noise [rad/s].
+        accelerometer_m_s2: Base accelerometer noise [m/s²].
+    """
+
+    seed: int = 0
+    encoder_rad: float = Field(default=0.0, ge=0)
+    joint_velocity_rad_s: float = Field(default=0.0, ge=0)
+    joint_torque_Nm: float = Field(default=0.0, ge=0)
+    force_N: float = Field(default=0.0, ge=0)
+    moment_Nm: float = Field(default=0.0, ge=0)
+    gyro_rad_s: float = Field(default=0.0, ge=0)
+    accelerometer_m_s2: float = Field(default=0.0, ge=0)
+
+
+class SimConfig(StrictConfig):
+    """The simulated world.
+
+    Attributes:
+        physics_dt_s: Physics time step [s].
+        control_period_s: Control period: one `read`/`command` cycle [s]; a multiple of the
+            physics step.
+        fixed_base: Fix the robot's base to the world (robot on a stand).
+        base_height_m: Height of the fixed base above the floor [m] (fixed base only).
+        servo: Joint position servos.
+        joints: Joint dynamics.
+        contact: Foot–floor contact.
+        noise: Sensor noise.
+    """
+
+    physics_dt_s: float = Field(default=0.001, gt=0, le=0.01)
+    control_period_s: float = Field(default=0.005, gt=0)
+    fixed_base: bool = False
+    base_height_m: float = Field(default=1.2, gt=0)
+    servo: ServoConfig = ServoConfig()
+    joints: JointDynamicsConfig = JointDynamicsConfig()
+    contact: ContactConfig = ContactConfig()
+    noise: NoiseConfig = NoiseConfig()
+
+    @model_validator(mode="after")
+    def _period_is_multiple_of_step(self) -> SimConfig:
+        ratio = self.control_period_s / self.physics_dt_s
+        if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-6:
+            raise ValueError(
+                f"control_period_s ({self.control_period_s}) must be a whole multiple of "
+                f"physics_dt_s ({self.physics_dt_s})"
+            )
+        return self
+
+    @property
+    def substeps(self) -> int:
+        """Physics steps per control period."""
+        return round(self.control_period_s / self.physics_dt_s)

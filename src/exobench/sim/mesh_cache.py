@@ -1,0 +1,65 @@
+"""Mesh conversion for MuJoCo: COLLADA (.dae) and other formats to binary STL, cached on disk.
+
+MuJoCo reads STL, OBJ and MSH only. Converted meshes are cached outside the source tree, in
+``$EXOBENCH_CACHE_DIR`` or ``$XDG_CACHE_HOME/exobench`` (default ``~/.cache/exobench``), keyed by
+the SHA-256 of the source file so that an edited mesh is converted again.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import tempfile
+from pathlib import Path
+from typing import cast
+
+import trimesh
+
+from exobench.errors import MeshNotFoundError, RobotModelError
+
+MUJOCO_MESH_SUFFIXES = (".stl", ".obj", ".msh")
+
+
+def cache_dir() -> Path:
+    """The folder holding exobench's cached files (created on demand)."""
+    if "EXOBENCH_CACHE_DIR" in os.environ:
+        root = Path(os.environ["EXOBENCH_CACHE_DIR"])
+    else:
+        root = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "exobench"
+    return root
+
+
+def mujoco_mesh(source: Path) -> Path:
+    """A file MuJoCo can read for ``source``: the file itself, or a cached STL conversion.
+
+    Args:
+        source: A mesh file (.dae, .stl, .obj, .ply, ...).
+
+    Returns:
+        The path of an STL/OBJ/MSH file with the same geometry.
+
+    Raises:
+        MeshNotFoundError: If ``source`` does not exist.
+        RobotModelError: If trimesh cannot read it.
+    """
+    if not source.is_file():
+        raise MeshNotFoundError(f"mesh not found: {source}")
+    if source.suffix.lower() in MUJOCO_MESH_SUFFIXES:
+        return source
+    digest = hashlib.sha256(source.read_bytes()).hexdigest()[:20]
+    target = cache_dir() / "meshes" / f"{source.stem}-{digest}.stl"
+    if target.is_file():
+        return target
+    try:
+        mesh = cast(trimesh.Trimesh, trimesh.load(source, force="mesh"))
+    except Exception as error:  # trimesh raises many kinds; all mean "unreadable"
+        raise RobotModelError(f"cannot convert mesh {source}: {error}") from None
+    if len(mesh.faces) == 0:
+        raise RobotModelError(f"mesh {source} has no triangles")
+    target.parent.mkdir(parents=True, exist_ok=True)
+    # Write then rename, so that concurrent runs never read a half-written file.
+    fd, tmp = tempfile.mkstemp(dir=target.parent, suffix=".stl.tmp")
+    os.close(fd)
+    mesh.export(tmp, file_type="stl")
+    os.replace(tmp, target)
+    return target

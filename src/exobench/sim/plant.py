@@ -1,0 +1,149 @@
+"""`MujocoPlant`: the simulated robot behind the `Robot` protocol."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+from exobench.errors import SimulationError
+from exobench.robot.interface import JointCommand, Sensors, Wrench
+from exobench.sim.ground_truth import GroundTruthLog
+from exobench.sim.scene import Scene
+from exobench.sim.sensor_noise import SensorNoise
+
+FloatArray = NDArray[np.float64]
+
+
+class MujocoPlant:
+    """The MuJoCo world stepped one control period per `command`.
+
+    The servos run at the physics rate inside MuJoCo (position actuators), the sensors are read
+    at the control rate and pass through `SensorNoise`. Ground truth goes to ``truth`` every
+    physics step.
+
+    Args:
+        scene: The compiled scene.
+        initial_q: Initial configuration in Pinocchio's convention (see `RobotModel`).
+        record_truth: Whether to log ground truth.
+    """
+
+    def __init__(self, scene: Scene, initial_q: FloatArray, record_truth: bool = True) -> None:
+        self.scene = scene
+        self.model = scene.model
+        self.data = mujoco.MjData(self.model)
+        self.noise = SensorNoise(scene.config.noise)
+        self.truth = self._new_truth_log()
+        self.record_truth = record_truth
+        self._substeps = scene.config.substeps
+        self._pos = np.array(
+            [scene.sensor_slice(f"{n}_pos").start for n in scene.robot.joint_names]
+        )
+        self._vel = np.array(
+            [scene.sensor_slice(f"{n}_vel").start for n in scene.robot.joint_names]
+        )
+        self._tau = np.array(
+            [scene.sensor_slice(f"{n}_torque").start for n in scene.robot.joint_names]
+        )
+        self._ft = {
+            side: (scene.sensor_slice(f"{side}_ft_force"), scene.sensor_slice(f"{side}_ft_torque"))
+            for side in scene.sole_geoms
+        }
+        self._imu = {
+            name: scene.sensor_slice(name)
+            for name in ("base_gyro", "base_accelerometer")
+            if mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SENSOR, name) >= 0
+        }
+        self.reset(initial_q)
+
+    def _new_truth_log(self) -> GroundTruthLog:
+        scene = self.scene
+        return GroundTruthLog(self.model, scene.root_body, scene.sole_geoms, scene.free_joint)
+
+    @property
+    def control_period_s(self) -> float:
+        """The control period [s]."""
+        return self.scene.config.control_period_s
+
+    @property
+    def time_s(self) -> float:
+        """Simulated time [s]."""
+        return float(self.data.time)
+
+    def reset(self, q: FloatArray) -> None:
+        """Put the robot at rest in configuration ``q`` with the servos holding it.
+
+        Args:
+            q: Configuration in Pinocchio's convention.
+        """
+        robot = self.scene.robot
+        mujoco.mj_resetData(self.model, self.data)
+        joints = robot.joint_positions(np.asarray(q, dtype=float))
+        if self.scene.free_joint:
+            self.data.qpos[0:3] = q[0:3]
+            x, y, z, w = q[3:7]
+            self.data.qpos[3:7] = [w, x, y, z]
+        self.data.qpos[self.scene.qpos_index] = joints
+        self.data.ctrl[self.scene.actuator_index] = joints
+        mujoco.mj_forward(self.model, self.data)
+        self.noise.reset()
+        self.truth = self._new_truth_log()
+
+    def read(self) -> Sensors:
+        """The sensors at the current time, with noise."""
+        s = self.data.sensordata
+        wrenches = {
+            # MuJoCo's force/torque sensors report what the sole plate exerts on the foot;
+            # the ground reaction on the robot is its opposite.
+            side: Wrench(-np.array(s[force]), -np.array(s[torque]))
+            for side, (force, torque) in self._ft.items()
+        }
+        zero = np.zeros(3)
+        gyro = self._imu.get("base_gyro")
+        accel = self._imu.get("base_accelerometer")
+        clean = Sensors(
+            time_s=float(self.data.time),
+            joint_positions_rad=np.array(s[self._pos]),
+            joint_velocities_rad_s=np.array(s[self._vel]),
+            joint_torques_Nm=np.array(s[self._tau]),
+            foot_wrenches=wrenches,
+            gyro_rad_s=np.array(s[gyro]) if gyro else zero,
+            accelerometer_m_s2=np.array(s[accel]) if accel else zero,
+        )
+        return self.noise.apply(clean)
+
+    def command(self, command: JointCommand) -> None:
+        """Set the servo targets and integrate one control period.
+
+        Raises:
+            SimulationError: If the state becomes non-finite.
+        """
+        targets = np.asarray(command.positions_rad, dtype=float)
+        if targets.shape != (self.scene.robot.n_joints,) or not np.all(np.isfinite(targets)):
+            raise SimulationError(
+                f"joint command must be {self.scene.robot.n_joints} finite angles, "
+                f"got shape {targets.shape}"
+            )
+        self.data.ctrl[self.scene.actuator_index] = targets
+        for _ in range(self._substeps):
+            # mj_step evaluates everything (contacts, CoM, sensors) at the state it starts from,
+            # so the truth row of a step is that starting state and the forces acting during it.
+            base = self.data.qpos[:7].copy() if self.scene.free_joint else None
+            mujoco.mj_step(self.model, self.data)
+            if self.record_truth:
+                self.truth.record(self.data, self.data.time - self.model.opt.timestep, base)
+        # Bring sensors and derived quantities to the state reached, so that read() reports now.
+        mujoco.mj_forward(self.model, self.data)
+        if not np.all(np.isfinite(self.data.qpos)):
+            raise SimulationError(
+                f"the simulation diverged at t = {self.data.time:.3f} s",
+                hint="lower the servo gains or the physics time step",
+            )
+
+    def warning_count(self) -> int:
+        """How many MuJoCo warnings (instabilities, contact overflow, ...) occurred so far."""
+        return int(sum(w.number for w in self.data.warning))
+
+    def servo_torques(self) -> FloatArray:
+        """The servo torques MuJoCo applied at the last step [N·m] (ground truth)."""
+        return np.array(self.data.actuator_force[self.scene.actuator_index])

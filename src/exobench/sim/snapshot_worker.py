@@ -1,0 +1,39 @@
+"""Child process that renders one snapshot with the GL backend named in ``MUJOCO_GL``.
+
+Usage: ``python -m exobench.sim.snapshot_worker SCENE.xml QPOS.npy OUT.png W H AZ EL DIST X Y Z``.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import matplotlib.image
+import mujoco
+import numpy as np
+
+
+def main(argv: list[str]) -> int:
+    """Render and save; exit 0 on success."""
+    xml, qpos_file, out = argv[0], argv[1], Path(argv[2])
+    width, height = int(argv[3]), int(argv[4])
+    azimuth, elevation, distance, x, y, z = (float(a) for a in argv[5:11])
+    model = mujoco.MjModel.from_xml_path(xml)
+    data = mujoco.MjData(model)
+    data.qpos[:] = np.load(qpos_file)
+    mujoco.mj_forward(model, data)
+    camera = mujoco.MjvCamera()
+    camera.azimuth, camera.elevation, camera.distance = azimuth, elevation, distance
+    camera.lookat[:] = [x, y, z]
+    with mujoco.Renderer(model, height=height, width=width) as renderer:
+        renderer.update_scene(data, camera=camera)
+        image = renderer.render()
+    if image.max() == 0:
+        print("rendered an all-black image", file=sys.stderr)
+        return 1
+    matplotlib.image.imsave(out, image)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

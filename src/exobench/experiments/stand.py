@@ -196,6 +196,8 @@ def plot_stand(path: Path, robot: RobotModel, series: np.ndarray, truth: np.ndar
         axes[1].plot(
             series[:, 0], series[:, columns.index(f"{side}FootWrench_fz_N")], label=f"{side} F/T"
         )
+    total = series[:, [columns.index(f"{side}FootWrench_fz_N") for side in robot.soles]].sum(axis=1)
+    axes[1].plot(series[:, 0], total, label="sum")
     axes[1].axhline(robot.total_mass_kg * GRAVITY_M_S2, color="k", ls="--", lw=0.8, label="weight")
     axes[1].set_ylabel("vertical force [N]")
     axes[1].set_xlabel("time [s]")

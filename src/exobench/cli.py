@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from exobench import __version__
-from exobench.errors import ExobenchError
+from exobench.errors import ConfigError, ExobenchError
 
 EXIT_USAGE = 2
 
@@ -72,6 +72,52 @@ def _cmd_sim_stand(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_sim_hold(args: argparse.Namespace) -> int:
+    from exobench.devices.schedule import parse_schedule
+    from exobench.experiments.hold import HoldConfig, run_hold
+    from exobench.io.config_file import load_yaml_mapping, validate_config
+    from exobench.io.run_directory import check_new_run_directory
+
+    data = load_yaml_mapping(args.config) if args.config else {}
+    if args.device == "none":
+        data["device"] = None
+    elif args.device is not None:
+        device = data.get("device") if isinstance(data.get("device"), dict) else {}
+        if device.get("type") != args.device:
+            device = {}
+        data["device"] = {**device, "type": args.device}
+    if args.schedule is not None:
+        device = data.get("device", {"type": "pneumatic-lumbar"})
+        if not isinstance(device, dict) or device.get("type", "pneumatic-lumbar") != (
+            "pneumatic-lumbar"
+        ):
+            raise ConfigError(
+                "--schedule switches a valve; only the pneumatic-lumbar device has one",
+                hint="drop --schedule or choose --device pneumatic-lumbar",
+            )
+        schedule = parse_schedule(args.schedule)
+        data["device"] = {**device, "schedule": schedule.model_dump(mode="json")}
+    for key, value in (
+        ("duration_s", args.duration),
+        ("load_kg_per_wrist", args.load_kg_per_wrist),
+        ("posture.name", args.posture),
+        ("sim.noise.seed", args.seed),
+    ):
+        if value is not None:
+            _overlay(data, key, value)
+    if args.no_snapshot:
+        data["snapshot"] = False
+    config = validate_config(HoldConfig, data, str(args.config or "options"))
+    check_new_run_directory(args.out, args.overwrite)
+    summary = run_hold(config, args.out, overwrite=args.overwrite, show_progress=not args.quiet)
+    keys = ("fell", "waist_servo_torque_change_Nm", "device_waist_torque_truth_Nm")
+    print(json.dumps({k: summary.get(k) for k in keys}))
+    if summary.get("snapshot") is None and config.snapshot:
+        print(f"snapshot skipped: {summary.get('snapshot_skipped', 'no GL')}", file=sys.stderr)
+    print(f"run directory: {args.out}")
+    return 0
+
+
 def _cmd_bench(args: argparse.Namespace) -> int:
     from exobench.bench import run_bench
     from exobench.io.run_directory import write_json
@@ -87,9 +133,11 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
 
 def _cmd_config_schema(args: argparse.Namespace) -> int:
+    from exobench.experiments.hold import HoldConfig
     from exobench.experiments.stand import StandConfig
+    from exobench.io.config_file import StrictConfig
 
-    schemas = {"stand": StandConfig}
+    schemas: dict[str, type[StrictConfig]] = {"stand": StandConfig, "hold": HoldConfig}
     print(json.dumps(schemas[args.experiment].model_json_schema(), indent=2))
     return 0
 
@@ -138,12 +186,35 @@ def build_parser() -> argparse.ArgumentParser:
     stand.add_argument("--quiet", action="store_true", help="no progress bar")
     stand.set_defaults(handler=_cmd_sim_stand)
 
+    hold = sim_commands.add_parser(
+        "hold",
+        help="hold a posture wearing a device switched on and off; write a run directory",
+        description="Hold a posture (bent by default) while wearing a device whose valve "
+        "follows a schedule unknown to the controller. Writes config.yaml, timeseries.csv, "
+        "truth.csv, device_truth.csv, summary.json, hold.png and snapshot.png.",
+    )
+    hold.add_argument("--config", type=Path, help="a YAML hold config (see config-schema hold)")
+    hold.add_argument("--posture", choices=["bent", "stand"], help="posture to hold")
+    hold.add_argument(
+        "--device",
+        help="device type: pneumatic-lumbar (default), passive-elastic, ideal-torque or none",
+    )
+    hold.add_argument("--schedule", help="valve schedule, e.g. on=2,off=8 (times in s)")
+    hold.add_argument("--duration", type=float, help="simulated time [s] (default 14)")
+    hold.add_argument("--load-kg-per-wrist", type=float, help="mass held at each wrist [kg]")
+    hold.add_argument("--seed", type=int, help="sensor noise seed")
+    hold.add_argument("--no-snapshot", action="store_true", help="skip the rendered PNG")
+    hold.add_argument("--out", type=Path, required=True, help="run directory to create")
+    hold.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
+    hold.add_argument("--quiet", action="store_true", help="no progress bar")
+    hold.set_defaults(handler=_cmd_sim_hold)
+
     bench = commands.add_parser("bench", help="measure simulator, model and loop speed; save JSON")
     bench.add_argument("--out", type=Path, required=True, help="JSON file to write")
     bench.set_defaults(handler=_cmd_bench)
 
     schema = commands.add_parser("config-schema", help="print the JSON schema of a config")
-    schema.add_argument("experiment", nargs="?", default="stand", choices=["stand"])
+    schema.add_argument("experiment", nargs="?", default="stand", choices=["stand", "hold"])
     schema.set_defaults(handler=_cmd_config_schema)
     return parser
 

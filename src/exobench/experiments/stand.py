@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 from typing import Any
 
@@ -10,12 +9,12 @@ import numpy as np
 from pydantic import Field
 
 from exobench.control.posture_hold import PostureHoldController
-from exobench.experiments.progress import progress_bar
+from exobench.experiments.control_loop import run_control_loop
 from exobench.experiments.robot_config import RobotConfig
+from exobench.experiments.sensor_table import sensor_columns
 from exobench.io.config_file import StrictConfig
 from exobench.io.run_directory import run_directory, write_json, write_resolved_config
 from exobench.io.timeseries import write_timeseries_csv
-from exobench.robot.interface import Sensors
 from exobench.robot.model import RobotModel, load_robot_model
 from exobench.robot.point_mass import PointMass
 from exobench.robot.standing_posture import solve_standing_posture
@@ -57,34 +56,6 @@ def wrist_loads(mass_kg: float) -> list[PointMass]:
     ]
 
 
-def sensor_columns(robot: RobotModel) -> list[str]:
-    """CSV columns of one `Sensors` row (Eurobench-style names, SI units)."""
-    columns = ["time_s"]
-    columns += [f"jointAngles_{n}_rad" for n in robot.joint_names]
-    columns += [f"jointVelocities_{n}_rad_s" for n in robot.joint_names]
-    columns += [f"jointTorques_{n}_Nm" for n in robot.joint_names]
-    for side in robot.soles:
-        columns += [f"{side}FootWrench_f{a}_N" for a in "xyz"]
-        columns += [f"{side}FootWrench_m{a}_Nm" for a in "xyz"]
-    columns += [f"baseGyro_{a}_rad_s" for a in "xyz"]
-    columns += [f"baseAccelerometer_{a}_m_s2" for a in "xyz"]
-    return columns
-
-
-def sensor_row(sensors: Sensors) -> np.ndarray:
-    """One `Sensors` reading flattened in `sensor_columns` order."""
-    parts: list[np.ndarray] = [
-        np.array([sensors.time_s]),
-        sensors.joint_positions_rad,
-        sensors.joint_velocities_rad_s,
-        sensors.joint_torques_Nm,
-    ]
-    for wrench in sensors.foot_wrenches.values():
-        parts += [wrench.force_N, wrench.moment_Nm]
-    parts += [sensors.gyro_rad_s, sensors.accelerometer_m_s2]
-    return np.concatenate(parts)
-
-
 def run_stand(
     config: StandConfig, out: Path, *, overwrite: bool = False, show_progress: bool = True
 ) -> dict[str, Any]:
@@ -111,17 +82,7 @@ def run_stand(
         controller = PostureHoldController(robot.n_joints)
         controller.reset(posture.joint_positions)
         steps = round(config.duration_s / config.sim.control_period_s)
-        rows = []
-        start = time.perf_counter()
-        with progress_bar("sim stand", steps, enabled=show_progress) as advance:
-            for _ in range(steps):
-                sensors = plant.read()
-                rows.append(sensor_row(sensors))
-                plant.command(controller.step(sensors))
-                advance()
-        wall_s = time.perf_counter() - start
-        rows.append(sensor_row(plant.read()))
-        series = np.vstack(rows)
+        series, wall_s = run_control_loop(plant, controller, steps, "sim stand", show_progress)
         truth = plant.truth.as_array()
 
         summary = stand_summary(robot, series, truth, wall_s, config)

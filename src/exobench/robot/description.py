@@ -53,7 +53,8 @@ class RobotDescription(StrictConfig):
         legs: Pitch chains of the right and left leg.
         standing_joints_rad: Joint angles of the standing posture that are not solved [rad].
         standing_knee_rad: Knee flexion of the standing posture ("knees slightly bent") [rad].
-        servo_gain_groups: Which joint group's servo gains apply to each joint group name.
+        waist_pitch_joint: The joint that bends the trunk forward (the lumbar joint).
+        shoulder_pitch_joints: The shoulder pitch joints (right, left), to keep arms hanging.
     """
 
     name: str
@@ -65,6 +66,8 @@ class RobotDescription(StrictConfig):
     legs: dict[str, LegPitchChain] = Field(default_factory=dict)
     standing_joints_rad: dict[str, float] = Field(default_factory=dict)
     standing_knee_rad: float = 0.5
+    waist_pitch_joint: str | None = None
+    shoulder_pitch_joints: tuple[str, ...] = ()
 
 
 def generic_description(urdf: Path) -> RobotDescription:

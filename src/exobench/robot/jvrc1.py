@@ -69,4 +69,6 @@ def jvrc1_description() -> RobotDescription:
             "L_ELBOW_P": -0.3,
         },
         standing_knee_rad=0.5,
+        waist_pitch_joint="WAIST_P",
+        shoulder_pitch_joints=("R_SHOULDER_P", "L_SHOULDER_P"),
     )

@@ -32,18 +32,27 @@ class StandingPosture:
     support_center_m: FloatArray
 
 
-def solve_standing_posture(model: RobotModel, knee_rad: float | None = None) -> StandingPosture:
-    """Solve the standing posture of a biped.
+def solve_standing_posture(
+    model: RobotModel,
+    knee_rad: float | None = None,
+    *,
+    pelvis_pitch_rad: float = 0.0,
+    joints_rad: dict[str, float] | None = None,
+) -> StandingPosture:
+    """Solve a balanced posture of a biped with both feet flat on the floor.
 
-    The knees are set to ``knee_rad``; in each leg hip and ankle pitch satisfy
-    ``hip + knee + ankle = 0`` so that pelvis and soles stay parallel (trunk upright, feet flat),
-    and the hip pitch is found (Brent's method) that puts the centre of mass, point masses
-    included, straight above the midpoint of the soles. The base is then lowered until the soles
-    touch ``z = 0``.
+    The knees are set to ``knee_rad`` and the pelvis is pitched forward by ``pelvis_pitch_rad``;
+    in each leg hip and ankle pitch satisfy ``hip + knee + ankle = −pelvis_pitch`` so that the
+    soles stay flat, and the hip pitch is found (Brent's method) that puts the centre of mass,
+    point masses included, straight above the midpoint of the soles. The base is then lowered
+    until the soles touch ``z = 0``. With the defaults this is the standing posture: trunk
+    upright, knees slightly bent.
 
     Args:
         model: The robot (its description must name legs and soles).
         knee_rad: Knee flexion [rad]; the description's ``standing_knee_rad`` when omitted.
+        pelvis_pitch_rad: Forward pitch of the pelvis [rad] (all pitch axes +y).
+        joints_rad: Other joint angles [rad], applied over the description's standing ones.
 
     Returns:
         The posture.
@@ -60,7 +69,7 @@ def solve_standing_posture(model: RobotModel, knee_rad: float | None = None) -> 
     knee = description.standing_knee_rad if knee_rad is None else knee_rad
     joints = np.zeros(model.n_joints)
     lower, upper = model.joint_position_limits()
-    for name, angle in description.standing_joints_rad.items():
+    for name, angle in {**description.standing_joints_rad, **(joints_rad or {})}.items():
         joints[model.joint_index(name)] = angle
     legs = [
         model.joint_indices([leg.hip, leg.knee, leg.ankle]) for leg in description.legs.values()
@@ -70,8 +79,10 @@ def solve_standing_posture(model: RobotModel, knee_rad: float | None = None) -> 
     def posture(hip: float) -> FloatArray:
         q_joints = joints.copy()
         for hip_i, knee_i, ankle_i in legs:
-            q_joints[hip_i], q_joints[knee_i], q_joints[ankle_i] = hip, knee, -hip - knee
-        return model.configuration(q_joints)
+            ankle = -pelvis_pitch_rad - hip - knee
+            q_joints[hip_i], q_joints[knee_i], q_joints[ankle_i] = hip, knee, ankle
+        half = pelvis_pitch_rad / 2.0
+        return model.configuration(q_joints, None, np.array([0.0, np.sin(half), 0.0, np.cos(half)]))
 
     def support_center(q: FloatArray) -> FloatArray:
         right = frame_placement(model, data, q, "right_sole").translation
@@ -83,7 +94,7 @@ def solve_standing_posture(model: RobotModel, knee_rad: float | None = None) -> 
         return float(center_of_mass(model, data, q)[0] - support_center(q)[0])
 
     hip_index = legs[0][0]
-    low = max(lower[hip_index], -knee - 0.5)
+    low = max(lower[hip_index], -knee - pelvis_pitch_rad - 0.8)
     high = min(upper[hip_index], 0.5)
     try:
         hip = brentq(com_offset, low, high, xtol=1e-10)

@@ -61,8 +61,44 @@ def sole_contact_forces(
     return forces
 
 
-class GroundTruthLog:
-    """Rows of `TRUTH_COLUMNS`, one per physics step, in a growing preallocated buffer.
+class RowLog:
+    """Rows of named float columns in a growing preallocated buffer.
+
+    Args:
+        columns: The column names.
+    """
+
+    def __init__(self, columns: list[str] | tuple[str, ...]) -> None:
+        self.columns = tuple(columns)
+        self._buffer = np.zeros((1024, len(self.columns)))
+        self._n = 0
+
+    def __len__(self) -> int:
+        return self._n
+
+    def next_row(self) -> FloatArray:
+        """A view of the next row to fill (it counts as appended)."""
+        if self._n == self._buffer.shape[0]:
+            self._buffer = np.vstack([self._buffer, np.zeros_like(self._buffer)])
+        row: FloatArray = self._buffer[self._n]
+        self._n += 1
+        return row
+
+    def append(self, values: FloatArray) -> None:
+        """Append one row."""
+        self.next_row()[:] = values
+
+    def as_array(self) -> FloatArray:
+        """All rows as a (rows x columns) array (a copy)."""
+        return self._buffer[: self._n].copy()
+
+    def column(self, name: str) -> FloatArray:
+        """One column over time."""
+        return self._buffer[: self._n, self.columns.index(name)].copy()
+
+
+class GroundTruthLog(RowLog):
+    """Rows of `TRUTH_COLUMNS`, one per physics step.
 
     The contact force on each sole is the force part of MuJoCo's external wrench on the sole
     plate body (``cfrc_ext``, the solver's contact forces gathered per body by
@@ -82,14 +118,10 @@ class GroundTruthLog:
         sole_geoms: dict[str, int],
         free_joint: bool,
     ) -> None:
+        super().__init__(TRUTH_COLUMNS)
         self._root = root_body
         self._free = free_joint
         self._plates = [int(model.geom_bodyid[sole_geoms[s]]) for s in ("right", "left")]
-        self._buffer = np.zeros((1024, len(TRUTH_COLUMNS)))
-        self._n = 0
-
-    def __len__(self) -> int:
-        return self._n
 
     def record(self, data: mujoco.MjData, time_s: float, base_qpos: FloatArray | None) -> None:
         """Append one row.
@@ -100,9 +132,7 @@ class GroundTruthLog:
             time_s: Time of that state [s].
             base_qpos: Free-joint ``qpos[:7]`` of that state (None for a fixed base).
         """
-        if self._n == self._buffer.shape[0]:
-            self._buffer = np.vstack([self._buffer, np.zeros_like(self._buffer)])
-        row = self._buffer[self._n]
+        row = self.next_row()
         row[0] = time_s
         if self._free and base_qpos is not None:
             row[1:8] = base_qpos
@@ -112,12 +142,3 @@ class GroundTruthLog:
         row[8:11] = data.subtree_com[self._root]
         row[11:14] = data.cfrc_ext[self._plates[0], 3:]
         row[14:17] = data.cfrc_ext[self._plates[1], 3:]
-        self._n += 1
-
-    def as_array(self) -> FloatArray:
-        """All rows as a (steps x columns) array (a copy)."""
-        return self._buffer[: self._n].copy()
-
-    def column(self, name: str) -> FloatArray:
-        """One column over time."""
-        return self._buffer[: self._n, TRUTH_COLUMNS.index(name)].copy()

@@ -8,7 +8,7 @@ from numpy.typing import NDArray
 
 from exobench.errors import SimulationError
 from exobench.robot.interface import JointCommand, Sensors, Wrench
-from exobench.sim.ground_truth import GroundTruthLog
+from exobench.sim.ground_truth import GroundTruthLog, RowLog
 from exobench.sim.scene import Scene
 from exobench.sim.sensor_noise import SensorNoise
 
@@ -34,6 +34,7 @@ class MujocoPlant:
         self.data = mujoco.MjData(self.model)
         self.noise = SensorNoise(scene.config.noise)
         self.truth = self._new_truth_log()
+        self.device_truth = self._new_device_log()
         self.record_truth = record_truth
         self._substeps = scene.config.substeps
         self._pos = np.array(
@@ -55,6 +56,13 @@ class MujocoPlant:
             if mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SENSOR, name) >= 0
         }
         self.reset(initial_q)
+
+    def _new_device_log(self) -> RowLog:
+        columns: list[str] = ["time_s"]
+        for device in self.scene.devices:
+            prefix = "" if len(self.scene.devices) == 1 else f"{device.name}_"
+            columns += [prefix + c for c in device.truth_columns]
+        return RowLog(columns)
 
     def _new_truth_log(self) -> GroundTruthLog:
         scene = self.scene
@@ -85,9 +93,13 @@ class MujocoPlant:
             self.data.qpos[3:7] = [w, x, y, z]
         self.data.qpos[self.scene.qpos_index] = joints
         self.data.ctrl[self.scene.actuator_index] = joints
+        mujoco.mj_kinematics(self.model, self.data)
+        for device in self.scene.devices:
+            device.reset(self.data)
         mujoco.mj_forward(self.model, self.data)
         self.noise.reset()
         self.truth = self._new_truth_log()
+        self.device_truth = self._new_device_log()
 
     def read(self) -> Sensors:
         """The sensors at the current time, with noise."""
@@ -125,13 +137,30 @@ class MujocoPlant:
                 f"got shape {targets.shape}"
             )
         self.data.ctrl[self.scene.actuator_index] = targets
+        model, data, devices = self.model, self.data, self.scene.devices
+        dt = model.opt.timestep
         for _ in range(self._substeps):
-            # mj_step evaluates everything (contacts, CoM, sensors) at the state it starts from,
-            # so the truth row of a step is that starting state and the forces acting during it.
-            base = self.data.qpos[:7].copy() if self.scene.free_joint else None
-            mujoco.mj_step(self.model, self.data)
+            # A step evaluates everything (contacts, CoM, sensors, device forces) at the state it
+            # starts from, so a truth row is that starting state and the forces acting during it.
+            base = data.qpos[:7].copy() if self.scene.free_joint else None
+            if devices:
+                mujoco.mj_step1(model, data)
+                data.qfrc_applied[:] = 0.0
+                for device in devices:
+                    device.step(data, dt)
+                mujoco.mj_step2(model, data)
+            else:
+                mujoco.mj_step(model, data)
             if self.record_truth:
-                self.truth.record(self.data, self.data.time - self.model.opt.timestep, base)
+                self.truth.record(data, data.time - dt, base)
+                if devices:
+                    row = self.device_truth.next_row()
+                    row[0] = data.time - dt
+                    start = 1
+                    for device in devices:
+                        values = device.truth_row()
+                        row[start : start + values.size] = values
+                        start += values.size
         # Bring sensors and derived quantities to the state reached, so that read() reports now.
         mujoco.mj_forward(self.model, self.data)
         if not np.all(np.isfinite(self.data.qpos)):

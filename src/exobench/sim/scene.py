@@ -16,6 +16,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
+from exobench.devices.base import SimulatedDevice
 from exobench.errors import SimulationError, UnknownFrameError, UnknownJointError, format_choices
 from exobench.robot.model import RobotModel
 from exobench.robot.urdf import parse_urdf
@@ -43,6 +44,7 @@ class Scene:
         sole_geoms: Geom id of each sole box by side.
         root_body: Id of the robot's root body.
         free_joint: Whether the base has a free joint.
+        devices: The devices the robot wears (bound to this scene).
     """
 
     robot: RobotModel
@@ -58,6 +60,7 @@ class Scene:
     sole_geoms: dict[str, int]
     root_body: int
     free_joint: bool
+    devices: tuple[SimulatedDevice, ...] = ()
 
     def sensor_slice(self, name: str) -> slice:
         """The ``sensordata`` slice of a named MuJoCo sensor."""
@@ -125,12 +128,17 @@ def _quat_wxyz(rotation: NDArray[np.float64]) -> list[float]:
     return [quat.w, quat.x, quat.y, quat.z]
 
 
-def build_scene(robot: RobotModel, config: SimConfig | None = None) -> Scene:
+def build_scene(
+    robot: RobotModel,
+    config: SimConfig | None = None,
+    devices: tuple[SimulatedDevice, ...] | list[SimulatedDevice] = (),
+) -> Scene:
     """Build and compile the MuJoCo scene of a robot.
 
     Args:
         robot: The robot model (its point masses become MuJoCo bodies).
         config: The simulation config; defaults when omitted.
+        devices: Devices the robot wears; they add their bodies and are bound to the scene.
 
     Returns:
         The compiled scene.
@@ -331,13 +339,16 @@ def build_scene(robot: RobotModel, config: SimConfig | None = None) -> Scene:
             objname=f"{name}_servo",
         )
 
+    for device in devices:
+        device.add_to_spec(spec)
+
     try:
         model = spec.compile()
     except ValueError as error:
         raise SimulationError(f"MuJoCo cannot compile the scene: {error}") from None
 
     names = robot.joint_names
-    return Scene(
+    scene = Scene(
         robot=robot,
         config=config,
         spec=spec,
@@ -351,4 +362,8 @@ def build_scene(robot: RobotModel, config: SimConfig | None = None) -> Scene:
         sole_geoms={side: model.geom(f"{side}_sole").id for side in robot.soles},
         root_body=model.body(base_body.name).id,
         free_joint=not robot.fixed_base,
+        devices=tuple(devices),
     )
+    for device in devices:
+        device.bind(scene)
+    return scene

@@ -1,0 +1,383 @@
+"""The mechanism of a lumbar exoskeleton as bodies of their own: back frame, hinges, thigh arms.
+
+The back frame is a free body held on the robot's trunk by three straps (two shoulder straps and
+a back pad); a thigh arm hangs from each hinge beside the hip and holds a cuff on the front of
+the thigh. Straps and cuffs are spring-dampers between a point of the device and a point of the
+robot, never rigid welds; a cuff is much softer along the thigh than across it, as a pad that
+slides, so that the hinge need not be coaxial with the robot's hip and waist joints. Both
+sides of each strap force act at the robot's anchor point, so action and reaction balance.
+
+Hinge angle ``φ`` is flexion-positive: 0 with the thigh parallel to the trunk, positive when the
+trunk bends forward relative to the thigh. A device drives the hinges with a generalized torque
+on ``φ`` (negative = extension, lifting the trunk).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+from scipy.optimize import minimize_scalar
+
+from exobench.devices.base import to_pinocchio_generalized
+from exobench.devices.config import LumbarFrameConfig
+from exobench.robot.model import RobotModel
+
+if TYPE_CHECKING:
+    from exobench.sim.scene import Scene
+
+FloatArray = NDArray[np.float64]
+SIDES = ("right", "left")
+HINGE_AXIS = np.array([0.0, -1.0, 0.0])  # in the frame: positive rotation = flexion
+FRAME_RGBA = [0.18, 0.42, 0.78, 1.0]
+PAD_RGBA = [0.9, 0.9, 0.92, 1.0]
+
+
+def _mirror(point: tuple[float, float, float], side: str) -> FloatArray:
+    x, y, z = point
+    return np.array([x, -y if side == "right" else y, z])
+
+
+def _cross3(a: list[float], b: list[float]) -> list[float]:
+    """Cross product of two 3-vectors as Python floats."""
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def rotate_flexion(vector: FloatArray, angle_rad: float) -> FloatArray:
+    """Rotate a frame-coordinates vector by hinge angle ``φ`` about the hinge axis (−y)."""
+    c, s = np.cos(angle_rad), np.sin(angle_rad)
+    x, y, z = vector
+    # Rotation about -y by φ equals rotation about +y by -φ.
+    return np.array([c * x - s * z, y, s * x + c * z])
+
+
+class LumbarFrameMechanism:
+    """Back frame, hinges and thigh arms; their straps; the bookkeeping of their forces.
+
+    Args:
+        robot: The robot that wears it (needs frame roles ``trunk``, ``right_thigh``,
+            ``left_thigh``).
+        config: Mass, straps and geometry.
+    """
+
+    def __init__(self, robot: RobotModel, config: LumbarFrameConfig) -> None:
+        self.robot = robot
+        self.config = config
+        self.trunk_link = robot.frame_name("trunk")
+        self.thigh_links = {side: robot.frame_name(f"{side}_thigh") for side in SIDES}
+        g = config.geometry
+        self.hinges = {side: _mirror(g.hinge_in_trunk_m, side) for side in SIDES}
+        self.trunk_anchors = {
+            "shoulder_right": _mirror(g.shoulder_anchor_in_trunk_m, "right"),
+            "shoulder_left": _mirror(g.shoulder_anchor_in_trunk_m, "left"),
+            "back_pad": np.asarray(g.back_pad_anchor_in_trunk_m, dtype=float),
+        }
+        self.cuff_in_thigh = np.asarray(g.cuff_anchor_in_thigh_m, dtype=float)
+        # The cuffs in trunk coordinates with every joint at zero: the design posture.
+        data = robot.create_data()
+        q = robot.configuration(np.zeros(robot.n_joints))
+        pin.framesForwardKinematics(robot.pinocchio, data, q)
+        trunk = data.oMf[robot.frame_id(self.trunk_link)]
+        self.cuffs_in_trunk = {
+            side: trunk.actInv(data.oMf[robot.frame_id(link)].act(self.cuff_in_thigh))
+            for side, link in self.thigh_links.items()
+        }
+        self.arm_mass_kg = config.mass_kg * config.arm_mass_fraction
+        self.frame_mass_kg = config.mass_kg - 2 * self.arm_mass_kg
+        self._robot_qfrc = np.zeros(0)
+        self._actuator_qfrc = np.zeros(0)
+        self.attachment_names = (*self.trunk_anchors, *(f"cuff_{s}" for s in SIDES))
+        self.attachment_forces = np.zeros((len(self.attachment_names), 3))
+        self.attachment_points = np.zeros((len(self.attachment_names), 3))
+
+    # ----------------------------------------------------------------- building the scene
+    def add_to_spec(self, spec: mujoco.MjSpec) -> None:
+        """Add frame, arms, sites and anchor sites on the robot's links."""
+        trunk = spec.body(self.trunk_link)
+        for name, point in self.trunk_anchors.items():
+            trunk.add_site(name=f"device_anchor_{name}", pos=list(point), size=[0.008, 0, 0])
+        for side, link in self.thigh_links.items():
+            spec.body(link).add_site(
+                name=f"device_anchor_cuff_{side}", pos=list(self.cuff_in_thigh), size=[0.008, 0, 0]
+            )
+
+        frame = spec.worldbody.add_body(name="device_frame")
+        frame.add_freejoint(name="device_frame_free")
+        frame.explicitinertial = True
+        frame.mass = self.frame_mass_kg
+        frame.ipos = [-0.14, 0.0, 0.06]
+        frame.iquat = [1.0, 0.0, 0.0, 0.0]
+        size = np.array([0.06, 0.34, 0.45])  # a backpack-sized box
+        frame.inertia = [
+            self.frame_mass_kg / 12.0 * (size[1] ** 2 + size[2] ** 2),
+            self.frame_mass_kg / 12.0 * (size[0] ** 2 + size[2] ** 2),
+            self.frame_mass_kg / 12.0 * (size[0] ** 2 + size[1] ** 2),
+        ]
+        visual = {"contype": 0, "conaffinity": 0, "group": 1, "mass": 0.0}
+        frame.add_geom(
+            name="device_backpack",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            pos=[-0.14, 0.0, 0.1],
+            size=[0.03, 0.12, 0.17],
+            rgba=FRAME_RGBA,
+            **visual,
+        )
+        for name, point in self.trunk_anchors.items():
+            frame.add_site(name=f"device_frame_{name}", pos=list(point), size=[0.008, 0, 0])
+            frame.add_geom(
+                type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+                fromto=[-0.13, point[1] * 0.8, point[2], *point],
+                size=[0.012, 0, 0],
+                rgba=PAD_RGBA,
+                **visual,
+            )
+        for side in SIDES:
+            hinge = self.hinges[side]
+            top = np.array([-0.12, hinge[1] * 0.85, -0.02])
+            frame.add_geom(
+                type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+                fromto=[*top, *hinge],
+                size=[0.015, 0, 0],
+                rgba=FRAME_RGBA,
+                **visual,
+            )
+            frame.add_geom(
+                type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+                pos=list(hinge),
+                quat=[np.sqrt(0.5), np.sqrt(0.5), 0.0, 0.0],
+                size=[0.04, 0.02, 0],
+                rgba=[0.25, 0.25, 0.3, 1.0],
+                **visual,
+            )
+            arm = frame.add_body(name=f"device_arm_{side}", pos=list(hinge))
+            arm.add_joint(
+                name=f"device_hinge_{side}",
+                type=mujoco.mjtJoint.mjJNT_HINGE,
+                axis=list(HINGE_AXIS),
+                damping=[self.config.hinge_damping_Nms_per_rad, 0.0, 0.0],
+            )
+            cuff = self.cuffs_in_trunk[side] - hinge
+            arm.explicitinertial = True
+            arm.mass = self.arm_mass_kg
+            arm.ipos = list(cuff / 2.0)
+            arm.iquat = [1.0, 0.0, 0.0, 0.0]
+            length = float(np.linalg.norm(cuff))
+            arm.inertia = [self.arm_mass_kg * length**2 / 12.0] * 2 + [1e-4]
+            side_point = np.array([cuff[0] * 0.3, 0.0, cuff[2]])
+            for a, b in ((np.zeros(3), side_point), (side_point, cuff)):
+                arm.add_geom(
+                    type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+                    fromto=[*a, *b],
+                    size=[0.012, 0, 0],
+                    rgba=FRAME_RGBA,
+                    **visual,
+                )
+            arm.add_geom(
+                name=f"device_cuff_pad_{side}",
+                type=mujoco.mjtGeom.mjGEOM_BOX,
+                pos=list(cuff),
+                size=[0.01, 0.05, 0.05],
+                rgba=PAD_RGBA,
+                **visual,
+            )
+            arm.add_site(name=f"device_cuff_{side}", pos=list(cuff), size=[0.008, 0, 0])
+
+    def bind(self, scene: Scene) -> None:
+        """Resolve ids in the compiled scene."""
+        model = scene.model
+        self.scene = scene
+        self.frame_body = model.body("device_frame").id
+        self.trunk_body = model.body(self.trunk_link).id
+        self.thigh_bodies = {s: model.body(link).id for s, link in self.thigh_links.items()}
+        self.arm_bodies = {s: model.body(f"device_arm_{s}").id for s in SIDES}
+        free = model.joint("device_frame_free")
+        self.frame_qpos = int(free.qposadr[0])
+        self.frame_dof = int(free.dofadr[0])
+        self.hinge_qpos = {s: int(model.joint(f"device_hinge_{s}").qposadr[0]) for s in SIDES}
+        self.hinge_dof = {s: int(model.joint(f"device_hinge_{s}").dofadr[0]) for s in SIDES}
+        site = model.site
+        names = [(f"device_anchor_{n}", f"device_frame_{n}") for n in self.trunk_anchors]
+        names += [(f"device_anchor_cuff_{s}", f"device_cuff_{s}") for s in SIDES]
+        self._robot_sites = np.array([site(r).id for r, _ in names])
+        self._device_sites = np.array([site(d).id for _, d in names])
+        self._robot_bodies = np.array([model.site_bodyid[i] for i in self._robot_sites])
+        self._device_bodies = np.array([model.site_bodyid[i] for i in self._device_sites])
+        configs = [self.config.trunk_attachment] * len(self.trunk_anchors)
+        configs += [self.config.thigh_attachment] * len(SIDES)
+        self._gains = [
+            (
+                cfg.stiffness_N_per_m,
+                cfg.damping_Ns_per_m,
+                0.0
+                if cfg.axial_stiffness_N_per_m is None
+                else cfg.axial_stiffness_N_per_m - cfg.stiffness_N_per_m,
+                0.0
+                if cfg.axial_damping_Ns_per_m is None
+                else cfg.axial_damping_Ns_per_m - cfg.damping_Ns_per_m,
+            )
+            for cfg in configs
+        ]
+        self._all_sites = np.concatenate([self._robot_sites, self._device_sites])
+        self._all_bodies = np.concatenate([self._robot_bodies, self._device_bodies])
+        self._all_roots = model.body_rootid[self._all_bodies]
+        n_trunk = len(self.trunk_anchors)
+        self._groups = [(self.trunk_body, self.frame_body, list(range(n_trunk)))]
+        for i, s in enumerate(SIDES):
+            self._groups.append((self.thigh_bodies[s], self.arm_bodies[s], [n_trunk + i]))
+        self._cuff_sites = {s: int(self._device_sites[n_trunk + i]) for i, s in enumerate(SIDES)}
+        self._robot_qfrc = np.zeros(model.nv)
+        self._actuator_qfrc = np.zeros(model.nv)
+
+    # ----------------------------------------------------------------- state
+    def reset(self, data: mujoco.MjData) -> None:
+        """Put the frame on the trunk and close each arm onto its thigh (robot kinematics done).
+
+        The frame takes the trunk's pose; each hinge angle is the one that brings the cuff onto
+        the line of its thigh (the cuff may sit anywhere along it, as a pad slides).
+        """
+        model = self.scene.model
+        data.qpos[self.frame_qpos : self.frame_qpos + 3] = data.xpos[self.trunk_body]
+        data.qpos[self.frame_qpos + 3 : self.frame_qpos + 7] = data.xquat[self.trunk_body]
+        data.qvel[self.frame_dof : self.frame_dof + 6] = 0.0
+        origin = data.xpos[self.trunk_body]
+        rotation = data.xmat[self.trunk_body].reshape(3, 3)
+        for side in SIDES:
+            hinge = self.hinges[side]
+            cuff = self.cuffs_in_trunk[side] - hinge
+            thigh = self.thigh_bodies[side]
+            anchor = data.xpos[thigh] + data.xmat[thigh].reshape(3, 3) @ self.cuff_in_thigh
+            axis = data.xmat[thigh].reshape(3, 3)[:, 2]
+
+            def off_line(
+                angle: float,
+                hinge: FloatArray = hinge,
+                cuff: FloatArray = cuff,
+                anchor: FloatArray = anchor,
+                axis: FloatArray = axis,
+            ) -> float:
+                point = origin + rotation @ (hinge + rotate_flexion(cuff, angle))
+                gap = point - anchor
+                return float(np.linalg.norm(gap - (gap @ axis) * axis))
+
+            best = minimize_scalar(off_line, bounds=(-1.0, 2.8), method="bounded")
+            data.qpos[self.hinge_qpos[side]] = best.x
+            data.qvel[self.hinge_dof[side]] = 0.0
+        mujoco.mj_kinematics(model, data)
+
+    def hinge_angles(self, data: mujoco.MjData) -> FloatArray:
+        """Flexion angle of each hinge, right then left [rad]."""
+        return np.array([data.qpos[self.hinge_qpos[s]] for s in SIDES])
+
+    # ----------------------------------------------------------------- forces
+    def apply_attachments(self, data: mujoco.MjData) -> None:
+        """Apply every strap's spring-damper force to device and robot.
+
+        ``F = K Δp + C Δv`` on the robot at its anchor (``−F`` on the device at the same point),
+        ``Δp``, ``Δv`` the device anchor's offset and relative velocity,
+        ``K = k I + (k_ax − k) a aᵀ`` with ``a`` the robot link's z axis (the thigh's long axis
+        for a cuff), likewise ``C``.
+        Point velocities come from MuJoCo's com-based body velocities, ``v + ω × (p − c)``.
+        The arithmetic is done on Python floats: on 3-vectors each NumPy call costs more than
+        the arithmetic, and this runs every physics step. The robot's share goes to
+        ``data.qfrc_applied`` and to the robot buffer.
+        """
+        model = self.scene.model
+        sites = self._all_sites
+        points = data.site_xpos[sites].tolist()
+        cvel = data.cvel[self._all_bodies].tolist()
+        centers = data.subtree_com[self._all_roots].tolist()
+        axes = data.xmat[self._robot_bodies][:, 2::3].tolist()
+        n = len(self._robot_sites)
+        forces = []
+        for i in range(n):
+            velocities = []
+            for j in (i, n + i):  # the robot's point, then the device's
+                (wx, wy, wz, vx, vy, vz) = cvel[j]
+                px, py, pz = points[j]
+                cx, cy, cz = centers[j]
+                lx, ly, lz = px - cx, py - cy, pz - cz
+                velocities.append(
+                    (vx + wy * lz - wz * ly, vy + wz * lx - wx * lz, vz + wx * ly - wy * lx)
+                )
+            dp = [points[n + i][a] - points[i][a] for a in range(3)]
+            dv = [velocities[1][a] - velocities[0][a] for a in range(3)]
+            ax = axes[i]
+            along = ax[0] * dp[0] + ax[1] * dp[1] + ax[2] * dp[2]
+            along_v = ax[0] * dv[0] + ax[1] * dv[1] + ax[2] * dv[2]
+            k, c, dk, dc = self._gains[i]
+            axial = dk * along + dc * along_v
+            forces.append([k * dp[a] + c * dv[a] + axial * ax[a] for a in range(3)])
+        self.attachment_forces[:] = forces
+        self.attachment_points[:] = points[:n]
+        self._robot_qfrc[:] = 0.0
+        for robot_body, device_body, rows in self._groups:
+            # One call per body: the straps' forces as a force and a moment about the first
+            # anchor (mj_applyFT maps a wrench at a point through the body's Jacobian).
+            ox, oy, oz = points[rows[0]]
+            force = [0.0, 0.0, 0.0]
+            moment = [0.0, 0.0, 0.0]
+            for r in rows:
+                fx, fy, fz = forces[r]
+                lx, ly, lz = points[r][0] - ox, points[r][1] - oy, points[r][2] - oz
+                force = [force[0] + fx, force[1] + fy, force[2] + fz]
+                moment = [
+                    moment[0] + ly * fz - lz * fy,
+                    moment[1] + lz * fx - lx * fz,
+                    moment[2] + lx * fy - ly * fx,
+                ]
+            f = np.array(force)
+            m = np.array(moment)
+            o = np.array((ox, oy, oz))
+            mujoco.mj_applyFT(model, data, -f, -m, o, device_body, data.qfrc_applied)
+            mujoco.mj_applyFT(model, data, f, m, o, robot_body, self._robot_qfrc)
+        data.qfrc_applied += self._robot_qfrc
+
+    def apply_hinge_torques(self, data: mujoco.MjData, torques: FloatArray) -> None:
+        """Drive the hinges and compute the actuators' share of the force on the robot.
+
+        The actuators' share is what a massless device in quasi-static balance would pass on:
+        the cuff, free to slide, pushes its thigh at point ``C`` along ``n = ẑ_thigh × a`` (``a``
+        the hinge axis) with ``f = τ / (((C − H) × n) · a)``, and the frame passes the opposite
+        force at ``C`` to the trunk.
+
+        Args:
+            data: MuJoCo data.
+            torques: Generalized torque on each hinge angle, right then left [N·m].
+        """
+        model = self.scene.model
+        self._actuator_qfrc[:] = 0.0
+        zero = np.zeros(3)
+        axis = data.xmat[self.frame_body].reshape(3, 3).dot(HINGE_AXIS).tolist()
+        for side, torque in zip(SIDES, torques, strict=True):
+            data.qfrc_applied[self.hinge_dof[side]] += torque
+            if torque == 0.0:
+                continue
+            hinge = data.xpos[self.arm_bodies[side]].tolist()
+            cuff = data.site_xpos[self._cuff_sites[side]]
+            thigh_axis = data.xmat[self.thigh_bodies[side]][2::3].tolist()
+            normal = _cross3(thigh_axis, axis)
+            norm = math.sqrt(sum(x * x for x in normal))
+            normal = [x / norm for x in normal]
+            arm = [c - h for c, h in zip(cuff.tolist(), hinge, strict=True)]
+            lever = sum(x * y for x, y in zip(_cross3(arm, normal), axis, strict=True))
+            force = np.array(normal) * (torque / lever)
+            mujoco.mj_applyFT(
+                model, data, force, zero, cuff, self.thigh_bodies[side], self._actuator_qfrc
+            )
+            mujoco.mj_applyFT(model, data, -force, zero, cuff, self.trunk_body, self._actuator_qfrc)
+
+    def robot_generalized_forces(self, data: mujoco.MjData) -> tuple[FloatArray, FloatArray]:
+        """Total and actuator generalized force on the robot, Pinocchio convention."""
+        return (
+            to_pinocchio_generalized(self.scene, self._robot_qfrc, data.qpos),
+            to_pinocchio_generalized(self.scene, self._actuator_qfrc, data.qpos),
+        )
+
+    @property
+    def attachment_columns(self) -> list[str]:
+        """Truth columns of the strap forces on the robot, world axes [N]."""
+        return [f"strap_{n}_f{a}_N" for n in self.attachment_names for a in "xyz"]

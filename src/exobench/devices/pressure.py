@@ -1,0 +1,50 @@
+"""Pressure in a pneumatic muscle: first-order response to the valve."""
+
+from __future__ import annotations
+
+import math
+
+from exobench.errors import InvalidParameterError
+
+
+class PressureDynamics:
+    """``dP/dt = (P_target − P) / τ``, with ``τ`` for filling and for venting.
+
+    The target is ``min(target, supply)`` with the valve open and 0 (atmosphere) when closed.
+    Each step is integrated exactly for a constant target, so the result does not depend on the
+    time step.
+
+    Args:
+        supply_Pa: Supply pressure [Pa].
+        target_Pa: Regulated pressure with the valve open [Pa].
+        fill_time_constant_s: Time constant while filling [s].
+        vent_time_constant_s: Time constant while venting [s].
+    """
+
+    def __init__(
+        self,
+        supply_Pa: float,
+        target_Pa: float,
+        fill_time_constant_s: float,
+        vent_time_constant_s: float,
+    ) -> None:
+        if supply_Pa < 0 or target_Pa < 0:
+            raise InvalidParameterError("pressures must not be negative [Pa]")
+        if fill_time_constant_s <= 0 or vent_time_constant_s <= 0:
+            raise InvalidParameterError("pressure time constants must be positive [s]")
+        self.supply_Pa = supply_Pa
+        self.target_Pa = min(target_Pa, supply_Pa)
+        self.fill_s = fill_time_constant_s
+        self.vent_s = vent_time_constant_s
+        self.pressure_Pa = 0.0
+
+    def reset(self, pressure_Pa: float = 0.0) -> None:
+        """Set the pressure [Pa]."""
+        self.pressure_Pa = pressure_Pa
+
+    def step(self, valve_open: bool, dt_s: float) -> float:
+        """Advance by ``dt_s`` [s] with the valve open or closed; return the new pressure [Pa]."""
+        target = self.target_Pa if valve_open else 0.0
+        tau = self.fill_s if target > self.pressure_Pa else self.vent_s
+        self.pressure_Pa = target + (self.pressure_Pa - target) * math.exp(-dt_s / tau)
+        return self.pressure_Pa

@@ -82,10 +82,10 @@ def _cmd_sim_hold(args: argparse.Namespace) -> int:
     if args.device == "none":
         data["device"] = None
     elif args.device is not None:
-        device = data.get("device") if isinstance(data.get("device"), dict) else {}
-        if device.get("type") != args.device:
-            device = {}
-        data["device"] = {**device, "type": args.device}
+        given = data.get("device")
+        # Keep the file's device settings only when --device names the same type.
+        kept = given if isinstance(given, dict) and given.get("type") == args.device else {}
+        data["device"] = {**kept, "type": args.device}
     if args.schedule is not None:
         device = data.get("device", {"type": "pneumatic-lumbar"})
         if not isinstance(device, dict) or device.get("type", "pneumatic-lumbar") != (

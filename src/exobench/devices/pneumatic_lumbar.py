@@ -106,6 +106,7 @@ class PneumaticLumbarDevice(SimulatedDevice):
             config.vent_time_constant_s,
         )
         self.valve_open = False
+        self.acting_pressure_Pa = 0.0
         self.muscle_forces = np.zeros(2)
         self.hinge_torques = np.zeros(2)
         self.angles = np.zeros(2)
@@ -125,7 +126,7 @@ class PneumaticLumbarDevice(SimulatedDevice):
 
     def state_row(self) -> FloatArray:
         """Values of `state_columns`."""
-        row = [float(self.valve_open), self.pressure.pressure_Pa / MPA]
+        row = [float(self.valve_open), self.acting_pressure_Pa / MPA]
         for i in range(2):
             row += [
                 self.angles[i],
@@ -164,12 +165,13 @@ class PneumaticLumbarDevice(SimulatedDevice):
         """Put the device on, valve closed, muscles at atmospheric pressure."""
         self.mechanism.reset(data)
         self.pressure.reset(0.0)
+        self.acting_pressure_Pa = 0.0
         self.valve_open = False
 
     def step(self, data: mujoco.MjData, dt_s: float) -> None:
         """Valve, pressure, muscle forces, hinge torques and strap forces for one step."""
         self.valve_open = self.config.schedule.is_on(float(data.time))
-        pressure = self.pressure.pressure_Pa
+        pressure = self.acting_pressure_Pa = self.pressure.pressure_Pa
         self.angles = self.mechanism.hinge_angles(data)
         for i, angle in enumerate(self.angles):
             epsilon = self.geometry.contraction(float(angle))

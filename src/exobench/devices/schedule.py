@@ -19,11 +19,12 @@ class SwitchEvent(StrictConfig):
 
     Attributes:
         time_s: When it happens [s].
-        on: Whether the device is switched on (true) or off (false).
+        active: Whether the device is switched on (true) or off (false). (Not ``on``: YAML
+            reads an unquoted ``on`` key as a boolean.)
     """
 
     time_s: float = Field(ge=0)
-    on: bool
+    active: bool
 
 
 class SwitchSchedule(StrictConfig):
@@ -48,12 +49,12 @@ class SwitchSchedule(StrictConfig):
         for event in self.events:
             if event.time_s > time_s:
                 break
-            state = event.on
+            state = event.active
         return state
 
-    def first(self, on: bool) -> float | None:
-        """Time of the first event that switches to ``on`` (None if there is none)."""
-        return next((e.time_s for e in self.events if e.on == on), None)
+    def first(self, active: bool) -> float | None:
+        """Time of the first event that switches to ``active`` (None if there is none)."""
+        return next((e.time_s for e in self.events if e.active == active), None)
 
 
 def parse_schedule(text: str) -> SwitchSchedule:
@@ -81,7 +82,7 @@ def parse_schedule(text: str) -> SwitchSchedule:
             raise ConfigError(f"bad time in schedule item '{item}'") from None
         if time_s < 0:
             raise ConfigError(f"schedule time {time_s} s is negative")
-        events.append(SwitchEvent(time_s=time_s, on=state == "on"))
+        events.append(SwitchEvent(time_s=time_s, active=state == "on"))
     times = [e.time_s for e in events]
     if any(b <= a for a, b in itertools.pairwise(times)):
         raise ConfigError(

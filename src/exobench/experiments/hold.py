@@ -79,7 +79,7 @@ def device_schedule(device: DeviceConfig | None) -> SwitchSchedule | None:
         for point, following in zip(points, (*points[1:], None), strict=True):
             active = point.torque_Nm != 0.0 or (following is not None and following.torque_Nm != 0)
             if active != on:
-                events.append(SwitchEvent(time_s=point.time_s, on=active))
+                events.append(SwitchEvent(time_s=point.time_s, active=active))
                 on = active
         return SwitchSchedule(events=tuple(events))
     return getattr(device, "schedule", None)
@@ -106,7 +106,7 @@ def settle_windows(
         return None, None
     t_on = schedule.first(True)
     assert t_on is not None
-    t_off = next((e.time_s for e in schedule.events if not e.on and e.time_s > t_on), None)
+    t_off = next((e.time_s for e in schedule.events if not e.active and e.time_s > t_on), None)
     end_on = min(t_off if t_off is not None else duration_s, duration_s)
     on = (end_on - SETTLE_WINDOW_S, end_on) if end_on - t_on >= SETTLE_TIME_S else None
     off: tuple[float, float] | None = None
@@ -300,7 +300,10 @@ def plot_hold(
             label=f"on the robot's {waist} (truth)",
         )
     axes[1].set_ylabel("device torque [N·m]\n(+ = extension)")
-    axes[1].legend(loc="upper right")
+    if axes[1].get_legend_handles_labels()[0]:
+        axes[1].legend(loc="upper right")
+    else:
+        axes[1].text(0.5, 0.5, "no device", ha="center", transform=axes[1].transAxes)
     if waist is not None:
         axes[2].plot(series[:, 0], series[:, columns.index(f"jointTorques_{waist}_Nm")])
     axes[2].set_ylabel(f"{waist} motor torque [N·m]\n(+ = bending forward)")

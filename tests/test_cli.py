@@ -22,7 +22,16 @@ def test_version(capsys):
 
 @pytest.mark.parametrize(
     "command",
-    [[], ["robot"], ["robot", "info"], ["sim"], ["sim", "stand"], ["bench"], ["config-schema"]],
+    [
+        [],
+        ["robot"],
+        ["robot", "info"],
+        ["sim"],
+        ["sim", "stand"],
+        ["sim", "hold"],
+        ["bench"],
+        ["config-schema"],
+    ],
 )
 def test_every_subcommand_has_help(command, capsys):
     with pytest.raises(SystemExit) as exit_info:

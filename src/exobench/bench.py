@@ -14,6 +14,9 @@ import numpy as np
 import pinocchio as pin
 
 from exobench import __version__
+from exobench.devices import PneumaticLumbarConfig
+from exobench.devices.schedule import parse_schedule
+from exobench.experiments.hold import HoldConfig, run_hold
 from exobench.experiments.stand import StandConfig, run_stand
 from exobench.robot.model import load_robot_model
 from exobench.robot.standing_posture import solve_standing_posture
@@ -65,6 +68,18 @@ def stand_realtime_factor(duration_s: float = 10.0) -> float:
     return float(summary["realtime_factor"])
 
 
+def hold_realtime_factor(duration_s: float = 6.0) -> float:
+    """Real-time factor of `sim hold` wearing the pneumatic device (strap forces every 1 ms)."""
+    with tempfile.TemporaryDirectory(prefix="exobench-bench-") as tmp:
+        config = HoldConfig(
+            duration_s=duration_s,
+            device=PneumaticLumbarConfig(schedule=parse_schedule("on=1")),
+            snapshot=False,
+        )
+        summary = run_hold(config, Path(tmp) / "hold", show_progress=False)
+    return float(summary["realtime_factor"])
+
+
 def run_bench() -> dict[str, Any]:
     """All figures, with the machine they were measured on."""
     return {
@@ -80,4 +95,5 @@ def run_bench() -> dict[str, Any]:
         "mujoco_step_us": mujoco_step_us(),
         "pinocchio_rnea_us": pinocchio_rnea_us(),
         "stand_realtime_factor": stand_realtime_factor(),
+        "hold_pneumatic_realtime_factor": hold_realtime_factor(),
     }

@@ -176,8 +176,15 @@ def run_hold(
             partial / "hold.png", robot, config, series, plant.device_truth.columns, device_truth
         )
         if config.snapshot:
+            # From behind and to the left, where the back frame and the muscles show.
             shot = render_snapshot(
-                scene_xml(scene.spec), shown_qpos, partial / "snapshot.png", azimuth_deg=120.0
+                scene_xml(scene.spec),
+                shown_qpos,
+                partial / "snapshot.png",
+                azimuth_deg=45.0,
+                elevation_deg=-18.0,
+                distance_m=2.3,
+                lookat_m=(0.0, 0.0, 0.6),
             )
             summary["snapshot"] = shot.path.name if shot.path else None
             summary["snapshot_backend"] = shot.backend

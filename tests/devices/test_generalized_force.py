@@ -67,5 +67,7 @@ def test_pneumatic_force_is_the_transpose_jacobian_of_the_strap_forces():
         expected += (jacobian[:3] - lever @ jacobian[3:]).T @ force
     assert np.abs(mechanism.attachment_forces).max() > 50.0  # the muscles are pulling
     np.testing.assert_allclose(device.robot_force, expected, atol=1e-8 * np.abs(expected).max())
+    # The logged row carries exactly these numbers.
+    np.testing.assert_array_equal(device.truth_row()[: robot.nv], device.robot_force)
     # The actuator part is an extension torque at the waist (negative on WAIST_P).
     assert device.actuator_force[6 + robot.joint_index("WAIST_P")] < -10.0

@@ -16,7 +16,6 @@ from pydantic import Field
 
 from exobench.control.posture_hold import PostureHoldController
 from exobench.devices import DeviceConfig, PneumaticLumbarConfig, build_device
-from exobench.devices.base import SimulatedDevice
 from exobench.devices.config import IdealTorqueConfig
 from exobench.devices.schedule import SwitchEvent, SwitchSchedule
 from exobench.experiments.control_loop import run_control_loop
@@ -161,7 +160,9 @@ def run_hold(
         truth = plant.truth.as_array()
         device_truth = plant.device_truth.as_array()
 
-        summary = hold_summary(robot, devices, config, series, truth, device_truth)
+        summary = hold_summary(
+            robot, config, series, truth, plant.device_truth.columns, device_truth
+        )
         summary["mujoco_warnings"] = plant.warning_count()
         summary["wall_time_s"] = wall_a + wall_b
         summary["realtime_factor"] = config.duration_s / (wall_a + wall_b)
@@ -196,13 +197,25 @@ def run_hold(
 
 def hold_summary(
     robot: RobotModel,
-    devices: list[SimulatedDevice],
     config: HoldConfig,
     series: np.ndarray,
     truth: np.ndarray,
+    device_columns: tuple[str, ...],
     device_truth: np.ndarray,
 ) -> dict[str, Any]:
-    """The figures of a hold run."""
+    """The figures of a hold run.
+
+    Args:
+        robot: The robot model.
+        config: The experiment.
+        series: Sensor readings (`sensor_columns`).
+        truth: Ground truth of the world (`TRUTH_COLUMNS`).
+        device_columns: Columns of the device truth (empty without a device).
+        device_truth: Device truth, one row per physics step.
+
+    Returns:
+        The summary.
+    """
     columns = sensor_columns(robot)
     fall = detect_fall(truth)
     device_mass = getattr(getattr(config.device, "frame", None), "mass_kg", 0.0)
@@ -231,12 +244,11 @@ def hold_summary(
     summary["settled_off_window_s"] = off
     joints = {"waist": robot.description.waist_pitch_joint}
     joints |= {f"hip_{side}": leg.hip for side, leg in robot.description.legs.items()}
-    device_columns = [] if not devices else ["time_s", *devices[0].truth_columns]
     for key, joint in joints.items():
         if joint is None:
             continue
         servo = series[:, columns.index(f"jointTorques_{joint}_Nm")]
-        if on is None or off is None or not devices:
+        if on is None or off is None or config.device is None:
             summary[f"{key}_servo_torque_change_Nm"] = None
             summary[f"device_{key}_torque_truth_Nm"] = None
             continue
@@ -252,7 +264,7 @@ def hold_summary(
         summary[f"{key}_static_check_error_pct"] = (
             100.0 * abs(change + truth_change) / abs(truth_change) if truth_change else None
         )
-    if devices and "pressure_MPa" in device_columns:
+    if "pressure_MPa" in device_columns:
         summary["peak_pressure_MPa"] = float(
             device_truth[:, device_columns.index("pressure_MPa")].max()
         )

@@ -172,7 +172,3 @@ class MujocoPlant:
     def warning_count(self) -> int:
         """How many MuJoCo warnings (instabilities, contact overflow, ...) occurred so far."""
         return int(sum(w.number for w in self.data.warning))
-
-    def servo_torques(self) -> FloatArray:
-        """The servo torques MuJoCo applied at the last step [N·m] (ground truth)."""
-        return np.array(self.data.actuator_force[self.scene.actuator_index])

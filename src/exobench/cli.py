@@ -27,6 +27,15 @@ def _overlay(data: dict[str, Any], dotted: str, value: Any) -> None:
     data[keys[-1]] = value
 
 
+def _report_run(summary: dict[str, Any], keys: tuple[str, ...], snapshot: bool, out: Path) -> int:
+    """Print a run's headline figures, a skipped snapshot's reason and the run directory."""
+    print(json.dumps({k: summary.get(k) for k in keys}))
+    if summary.get("snapshot") is None and snapshot:
+        print(f"snapshot skipped: {summary.get('snapshot_skipped', 'no GL')}", file=sys.stderr)
+    print(f"run directory: {out}")
+    return 0
+
+
 def _cmd_robot_info(args: argparse.Namespace) -> int:
     from exobench.io.config_file import load_config
     from exobench.robot.description import RobotDescription, generic_description
@@ -65,11 +74,7 @@ def _cmd_sim_stand(args: argparse.Namespace) -> int:
     check_new_run_directory(args.out, args.overwrite)
     summary = run_stand(config, args.out, overwrite=args.overwrite, show_progress=not args.quiet)
     keys = ("fell", "com_drift_m", "mujoco_warnings", "foot_force_weight_error_pct")
-    print(json.dumps({k: summary[k] for k in keys}))
-    if summary.get("snapshot") is None and config.snapshot:
-        print(f"snapshot skipped: {summary.get('snapshot_skipped', 'no GL')}", file=sys.stderr)
-    print(f"run directory: {args.out}")
-    return 0
+    return _report_run(summary, keys, config.snapshot, args.out)
 
 
 def _cmd_sim_hold(args: argparse.Namespace) -> int:
@@ -111,11 +116,7 @@ def _cmd_sim_hold(args: argparse.Namespace) -> int:
     check_new_run_directory(args.out, args.overwrite)
     summary = run_hold(config, args.out, overwrite=args.overwrite, show_progress=not args.quiet)
     keys = ("fell", "waist_servo_torque_change_Nm", "device_waist_torque_truth_Nm")
-    print(json.dumps({k: summary.get(k) for k in keys}))
-    if summary.get("snapshot") is None and config.snapshot:
-        print(f"snapshot skipped: {summary.get('snapshot_skipped', 'no GL')}", file=sys.stderr)
-    print(f"run directory: {args.out}")
-    return 0
+    return _report_run(summary, keys, config.snapshot, args.out)
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:

@@ -21,15 +21,15 @@ from exobench.devices.schedule import SwitchEvent, SwitchSchedule
 from exobench.experiments.control_loop import run_control_loop
 from exobench.experiments.posture_config import PostureConfig
 from exobench.experiments.robot_config import RobotConfig
+from exobench.experiments.run_outputs import record_snapshot, write_run_tables
 from exobench.experiments.sensor_table import sensor_columns
 from exobench.experiments.stand import GRAVITY_M_S2, wrist_loads
 from exobench.io.config_file import StrictConfig
-from exobench.io.run_directory import run_directory, write_json, write_resolved_config
+from exobench.io.run_directory import run_directory, write_json
 from exobench.io.timeseries import write_timeseries_csv
 from exobench.robot.model import RobotModel, load_robot_model
 from exobench.sim.config import SimConfig
 from exobench.sim.fall_detection import detect_fall
-from exobench.sim.ground_truth import TRUTH_COLUMNS
 from exobench.sim.plant import MujocoPlant
 from exobench.sim.scene import build_scene
 from exobench.sim.snapshot import render_snapshot, scene_xml
@@ -166,9 +166,7 @@ def run_hold(
         summary["mujoco_warnings"] = plant.warning_count()
         summary["wall_time_s"] = wall_a + wall_b
         summary["realtime_factor"] = config.duration_s / (wall_a + wall_b)
-        write_resolved_config(partial / "config.yaml", config)
-        write_timeseries_csv(partial / "timeseries.csv", sensor_columns(robot), series)
-        write_timeseries_csv(partial / "truth.csv", TRUTH_COLUMNS, truth)
+        write_run_tables(partial, config, robot, series, truth)
         if devices:
             write_timeseries_csv(
                 partial / "device_truth.csv", plant.device_truth.columns, device_truth
@@ -187,10 +185,7 @@ def run_hold(
                 distance_m=2.3,
                 lookat_m=(0.0, 0.0, 0.6),
             )
-            summary["snapshot"] = shot.path.name if shot.path else None
-            summary["snapshot_backend"] = shot.backend
-            if shot.path is None:
-                summary["snapshot_skipped"] = shot.reason
+            record_snapshot(summary, shot)
         write_json(partial / "summary.json", summary)
     return summary
 

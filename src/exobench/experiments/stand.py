@@ -11,10 +11,10 @@ from pydantic import Field
 from exobench.control.posture_hold import PostureHoldController
 from exobench.experiments.control_loop import run_control_loop
 from exobench.experiments.robot_config import RobotConfig
+from exobench.experiments.run_outputs import record_snapshot, write_run_tables
 from exobench.experiments.sensor_table import sensor_columns
 from exobench.io.config_file import StrictConfig
-from exobench.io.run_directory import run_directory, write_json, write_resolved_config
-from exobench.io.timeseries import write_timeseries_csv
+from exobench.io.run_directory import run_directory, write_json
 from exobench.robot.model import RobotModel, load_robot_model
 from exobench.robot.point_mass import PointMass
 from exobench.robot.standing_posture import solve_standing_posture
@@ -87,16 +87,11 @@ def run_stand(
 
         summary = stand_summary(robot, series, truth, wall_s, config)
         summary["mujoco_warnings"] = plant.warning_count()
-        write_resolved_config(partial / "config.yaml", config)
-        write_timeseries_csv(partial / "timeseries.csv", sensor_columns(robot), series)
-        write_timeseries_csv(partial / "truth.csv", TRUTH_COLUMNS, truth)
+        write_run_tables(partial, config, robot, series, truth)
         plot_stand(partial / "stand.png", robot, series, truth)
         if config.snapshot:
             shot = render_snapshot(scene_xml(scene.spec), plant.data.qpos, partial / "snapshot.png")
-            summary["snapshot"] = shot.path.name if shot.path else None
-            summary["snapshot_backend"] = shot.backend
-            if shot.path is None:
-                summary["snapshot_skipped"] = shot.reason
+            record_snapshot(summary, shot)
         write_json(partial / "summary.json", summary)
     return summary
 

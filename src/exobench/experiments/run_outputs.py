@@ -1,0 +1,33 @@
+"""What every simulated run writes: resolved config, sensor and truth tables, snapshot verdict."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pydantic import BaseModel
+
+from exobench.experiments.sensor_table import sensor_columns
+from exobench.io.run_directory import write_resolved_config
+from exobench.io.timeseries import write_timeseries_csv
+from exobench.robot.model import RobotModel
+from exobench.sim.ground_truth import TRUTH_COLUMNS
+from exobench.sim.snapshot import SnapshotResult
+
+
+def write_run_tables(
+    folder: Path, config: BaseModel, robot: RobotModel, series: np.ndarray, truth: np.ndarray
+) -> None:
+    """Write ``config.yaml``, ``timeseries.csv`` (sensors) and ``truth.csv`` (world truth)."""
+    write_resolved_config(folder / "config.yaml", config)
+    write_timeseries_csv(folder / "timeseries.csv", sensor_columns(robot), series)
+    write_timeseries_csv(folder / "truth.csv", TRUTH_COLUMNS, truth)
+
+
+def record_snapshot(summary: dict[str, Any], shot: SnapshotResult) -> None:
+    """Say in the summary which picture was rendered, by which backend, or why none was."""
+    summary["snapshot"] = shot.path.name if shot.path else None
+    summary["snapshot_backend"] = shot.backend
+    if shot.path is None:
+        summary["snapshot_skipped"] = shot.reason

@@ -1,0 +1,1 @@
+"""Motions as paths in one parameter: trajectories, ``θ(x)``, reference torques, vector fields."""

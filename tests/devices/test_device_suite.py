@@ -70,7 +70,12 @@ def test_pneumatic_truth_is_consistent_with_its_models():
         force = truth[:, cols.index(f"muscle_{side}_force_N")]
         torque = truth[:, cols.index(f"hinge_{side}_extension_torque_Nm")]
         expected = [
-            mckibben_force(p, geometry.contraction(a), 0.025, np.radians(20.0))
+            mckibben_force(
+                p,
+                geometry.contraction(a),
+                device.config.muscle.diameter_m,
+                np.radians(device.config.muscle.braid_angle_deg),
+            )
             for p, a in zip(pressure, angle, strict=True)
         ]
         np.testing.assert_allclose(force, expected, rtol=1e-12)

@@ -80,6 +80,10 @@ class LumbarFrameConfig(StrictConfig):
 class McKibbenConfig(StrictConfig):
     """One McKibben muscle per side, pulling a lever on the thigh arm.
 
+    The defaults size the device for JVRC-1: at 0.3 MPa it carries the trunk with 2 kg at each
+    wrist from a 52° waist bend to upright with 5–15 N·m to spare at the waist (the lever
+    points back and up so that the moment arm is largest when bent), as a lift needs.
+
     The muscle runs from an anchor on the back frame, ``length_above_lever_m`` above the lever
     tip (at hinge angle 0), to the tip of a lever of radius ``lever_radius_m`` rigid with the arm.
     Flexing the hinge stretches the muscle, so that pressure pulls the trunk back up.
@@ -94,11 +98,11 @@ class McKibbenConfig(StrictConfig):
         length_above_lever_m: Height of the upper anchor above the lever tip at hinge 0 [m].
     """
 
-    diameter_m: float = Field(default=0.025, gt=0, le=0.2)
+    diameter_m: float = Field(default=0.032, gt=0, le=0.2)
     braid_angle_deg: float = Field(default=20.0, gt=5, lt=54.7)
-    contraction_at_zero: float = Field(default=0.30, ge=0, lt=0.5)
+    contraction_at_zero: float = Field(default=0.35, ge=0, lt=0.5)
     lever_radius_m: float = Field(default=0.04, gt=0, le=0.2)
-    lever_angle_rad: float = Field(default=0.5, ge=-math.pi / 2, le=math.pi / 2)
+    lever_angle_rad: float = Field(default=1.3, ge=-math.pi / 2, le=math.pi / 2)
     length_above_lever_m: float = Field(default=0.30, gt=0.05, le=1.0)
 
 

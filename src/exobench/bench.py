@@ -17,7 +17,9 @@ from exobench import __version__
 from exobench.devices import PneumaticLumbarConfig
 from exobench.devices.schedule import parse_schedule
 from exobench.experiments.hold import HoldConfig, run_hold
+from exobench.experiments.lift_run import LiftRunConfig, run_lift
 from exobench.experiments.stand import StandConfig, run_stand
+from exobench.motion.vector_field import VectorField
 from exobench.robot.model import load_robot_model
 from exobench.robot.standing_posture import solve_standing_posture
 from exobench.sim.plant import MujocoPlant
@@ -80,6 +82,41 @@ def hold_realtime_factor(duration_s: float = 6.0) -> float:
     return float(summary["realtime_factor"])
 
 
+def control_step_us(duration_s: float = 20.0) -> dict[str, float]:
+    """Median and p99 of one control step (sensors in, observer, tracker, command out) [µs].
+
+    Measured in the default `exobench run` scenario (vector-field tracker, pneumatic device).
+    """
+    with tempfile.TemporaryDirectory(prefix="exobench-bench-") as tmp:
+        summary = run_lift(
+            LiftRunConfig(duration_s=duration_s, render=False),
+            Path(tmp) / "run",
+            show_progress=False,
+        )
+    return {
+        "control_step_us_median": float(summary["control_step_us_median"]),
+        "control_step_us_p99": float(summary["control_step_us_p99"]),
+        "lift_run_realtime_factor": float(summary["realtime_factor"]),
+    }
+
+
+def vector_field_query_us(
+    sizes: tuple[int, ...] = (100, 1000, 10000, 100000), queries: int = 2000, seed: int = 0
+) -> dict[str, float]:
+    """Time of one vector-field evaluation (k-d tree nearest point + field) by curve size [µs]."""
+    rng = np.random.default_rng(seed)
+    results = {}
+    for n in sizes:
+        x = np.linspace(0.0, 1.0, n)
+        field = VectorField(x, -90.0 * np.cos(3.0 * np.pi * x) ** 2)
+        states = np.column_stack([rng.uniform(0, 1, queries), rng.uniform(-100, 10, queries)])
+        start = time.perf_counter()
+        for xs, tau in states:
+            field.at(float(xs), float(tau))
+        results[str(n)] = (time.perf_counter() - start) / queries * 1e6
+    return results
+
+
 def run_bench() -> dict[str, Any]:
     """All figures, with the machine they were measured on."""
     return {
@@ -96,4 +133,6 @@ def run_bench() -> dict[str, Any]:
         "pinocchio_rnea_us": pinocchio_rnea_us(),
         "stand_realtime_factor": stand_realtime_factor(),
         "hold_pneumatic_realtime_factor": hold_realtime_factor(),
+        **control_step_us(),
+        "vector_field_query_us": vector_field_query_us(),
     }

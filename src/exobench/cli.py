@@ -119,6 +119,33 @@ def _cmd_sim_hold(args: argparse.Namespace) -> int:
     return _report_run(summary, keys, config.snapshot, args.out)
 
 
+def _cmd_run(args: argparse.Namespace) -> int:
+    from exobench.experiments.lift_run import LiftRunConfig, run_lift
+    from exobench.io.config_file import load_yaml_mapping, validate_config
+    from exobench.io.run_directory import check_new_run_directory
+
+    data = load_yaml_mapping(args.config)
+    if args.controller is not None:
+        data["controller"] = {"type": args.controller}
+    if args.duration is not None:
+        data["duration_s"] = args.duration
+    if args.no_render:
+        data["render"] = False
+    config = validate_config(LiftRunConfig, data, str(args.config))
+    check_new_run_directory(args.out, args.overwrite)
+    summary = run_lift(config, args.out, overwrite=args.overwrite, show_progress=not args.quiet)
+    keys = (
+        "fell",
+        "x_final",
+        "x_max",
+        "waist_torque_max_during_lift_Nm",
+        "waist_torque_peak_without_device_Nm",
+        "tracking_rms_deg",
+        "observer_rms_error_pct",
+    )
+    return _report_run(summary, keys, config.render, args.out)
+
+
 def _cmd_bench(args: argparse.Namespace) -> int:
     from exobench.bench import run_bench
     from exobench.io.run_directory import write_json
@@ -135,10 +162,15 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
 def _cmd_config_schema(args: argparse.Namespace) -> int:
     from exobench.experiments.hold import HoldConfig
+    from exobench.experiments.lift_run import LiftRunConfig
     from exobench.experiments.stand import StandConfig
     from exobench.io.config_file import StrictConfig
 
-    schemas: dict[str, type[StrictConfig]] = {"stand": StandConfig, "hold": HoldConfig}
+    schemas: dict[str, type[StrictConfig]] = {
+        "stand": StandConfig,
+        "hold": HoldConfig,
+        "run": LiftRunConfig,
+    }
     print(json.dumps(schemas[args.experiment].model_json_schema(), indent=2))
     return 0
 
@@ -210,12 +242,31 @@ def build_parser() -> argparse.ArgumentParser:
     hold.add_argument("--quiet", action="store_true", help="no progress bar")
     hold.set_defaults(handler=_cmd_sim_hold)
 
+    run = commands.add_parser(
+        "run",
+        help="reproduce the lift wearing a device with a tracker; write a run directory",
+        description="Run one scenario (robot, loads, device and schedule, motion, controller) "
+        "from a YAML config (see config-schema run and examples/). Writes config.yaml, "
+        "timeseries.csv, controller.csv, truth.csv, device_truth.csv, motion.csv, summary.json, "
+        "run.png, xtau.png and strip.png.",
+    )
+    run.add_argument("config", type=Path, help="the scenario (YAML)")
+    run.add_argument(
+        "--controller", choices=["vector-field", "torque-tracking"], help="override the tracker"
+    )
+    run.add_argument("--duration", type=float, help="simulated time [s]")
+    run.add_argument("--no-render", action="store_true", help="skip the rendered posture strip")
+    run.add_argument("--out", type=Path, required=True, help="run directory to create")
+    run.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
+    run.add_argument("--quiet", action="store_true", help="no progress bar")
+    run.set_defaults(handler=_cmd_run)
+
     bench = commands.add_parser("bench", help="measure simulator, model and loop speed; save JSON")
     bench.add_argument("--out", type=Path, required=True, help="JSON file to write")
     bench.set_defaults(handler=_cmd_bench)
 
     schema = commands.add_parser("config-schema", help="print the JSON schema of a config")
-    schema.add_argument("experiment", nargs="?", default="stand", choices=["stand", "hold"])
+    schema.add_argument("experiment", nargs="?", default="stand", choices=["stand", "hold", "run"])
     schema.set_defaults(handler=_cmd_config_schema)
     return parser
 

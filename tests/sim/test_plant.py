@@ -35,27 +35,36 @@ def test_ankle_ft_sensors_carry_the_weight_in_quiet_standing(jvrc, jvrc_loaded, 
 
 
 def test_joint_torque_sensor_is_the_saturated_pd_servo_torque(jvrc):
-    plant, command = standing_plant(jvrc)
+    # One physics step per control period, so that the state the servo acted on is the previous
+    # reading: τ = clip(kp (q_cmd − q) + kd ((q_cmd − q_cmd_prev) / T − q̇), ±100).
+    period = 0.002
+    plant, command = standing_plant(jvrc, SimConfig(physics_dt_s=period, control_period_s=period))
     scene = plant.scene
     hold(plant, command, 0.3)
-    targets = command.positions_rad.copy()
+    before = plant.read()
+    previous = command.positions_rad.copy()
+    targets = previous.copy()
     shoulder = jvrc.joint_index("R_SHOULDER_P")
     elbow = jvrc.joint_index("L_ELBOW_P")
-    targets[elbow] -= 1.0  # a step the arm must follow: large PD torque, unsaturated or not
-    for k in range(40):
-        targets[shoulder] = command.positions_rad[shoulder] - 0.5 * np.sin(0.2 * k)
+    targets[elbow] -= 0.05  # a step the arm must follow
+    saturated = False
+    for k in range(60):
+        targets = targets.copy()
+        targets[shoulder] = command.positions_rad[shoulder] - 0.5 * np.sin(0.05 * k)
+        if k == 30:
+            targets[jvrc.joint_index("L_ELBOW_Y")] += 1.5  # far: saturates
         plant.command(JointCommand(targets))
-        sensors = plant.read()
-        q = plant.data.qpos[scene.qpos_index]
-        qd = plant.data.qvel[scene.dof_index]
-        expected = np.clip(scene.kp * (targets - q) - scene.kd * qd, -100.0, 100.0)
-        np.testing.assert_allclose(sensors.joint_torques_Nm, expected, atol=1e-8)
-        np.testing.assert_allclose(sensors.joint_positions_rad, q, atol=1e-12)
-        np.testing.assert_allclose(sensors.joint_velocities_rad_s, qd, atol=1e-12)
-    # A far target saturates at the URDF effort limit.
-    targets[jvrc.joint_index("L_ELBOW_Y")] += 1.5
-    plant.command(JointCommand(targets))
-    assert abs(plant.read().joint_torques_Nm[jvrc.joint_index("L_ELBOW_Y")]) == pytest.approx(100.0)
+        after = plant.read()
+        error = targets - before.joint_positions_rad
+        rate_error = (targets - previous) / period - before.joint_velocities_rad_s
+        expected = np.clip(scene.kp * error + scene.kd * rate_error, -100.0, 100.0)
+        np.testing.assert_allclose(after.joint_torques_Nm, expected, atol=1e-8)
+        saturated |= bool(np.any(np.abs(after.joint_torques_Nm) == 100.0))
+        previous, before = targets, after
+    assert saturated
+    np.testing.assert_allclose(
+        before.joint_positions_rad, plant.data.qpos[scene.qpos_index], atol=1e-12
+    )
 
 
 def test_imu_reads_gravity_and_no_rotation_at_rest(jvrc):

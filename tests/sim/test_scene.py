@@ -30,8 +30,8 @@ def test_servo_gains_by_group_and_joint(jvrc):
     assert scene.kp[jvrc.joint_index("WAIST_Y")] == 1234.0
     assert scene.kp[jvrc.joint_index("WAIST_P")] == 999.0
     assert scene.kp[jvrc.joint_index("R_KNEE")] == config.servo.default.kp_Nm_per_rad
+    assert scene.kd[jvrc.joint_index("WAIST_P")] == 1.0
     actuator = scene.model.actuator("WAIST_P_servo")
-    assert actuator.gainprm[0] == 999.0 and actuator.biasprm[2] == -1.0
     np.testing.assert_allclose(actuator.forcerange, [-100.0, 100.0])
 
 

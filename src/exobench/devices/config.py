@@ -102,7 +102,7 @@ class McKibbenConfig(StrictConfig):
     braid_angle_deg: float = Field(default=20.0, gt=5, lt=54.7)
     contraction_at_zero: float = Field(default=0.35, ge=0, lt=0.5)
     lever_radius_m: float = Field(default=0.04, gt=0, le=0.2)
-    lever_angle_rad: float = Field(default=1.3, ge=-math.pi / 2, le=math.pi / 2)
+    lever_angle_rad: float = Field(default=1.45, ge=-math.pi / 2, le=math.pi / 2)
     length_above_lever_m: float = Field(default=0.30, gt=0.05, le=1.0)
 
 

@@ -8,6 +8,8 @@ curve that passes the same postures twice. The interpolant is a cubic spline per
 
 from __future__ import annotations
 
+import bisect
+
 import numpy as np
 from numpy.typing import NDArray
 from scipy.interpolate import CubicSpline
@@ -40,6 +42,8 @@ class JointPath:
         self._spline = CubicSpline(self.x_samples, self.samples, axis=0, bc_type=boundary)
         self._d1 = self._spline.derivative(1)
         self._d2 = self._spline.derivative(2)
+        self._c = np.ascontiguousarray(np.asarray(self._spline.c).transpose(1, 0, 2))
+        self._grid = [float(v) for v in self.x_samples]
         start = times[0]
         span = times[-1] - times[0]
         self.phases = tuple(
@@ -54,6 +58,15 @@ class JointPath:
     def position(self, x: float | FloatArray) -> FloatArray:
         """``θ(x)`` [rad]; ``x`` is clipped to [0, 1]."""
         return np.asarray(self._spline(np.clip(x, 0.0, 1.0)), dtype=float)
+
+    def position_at(self, x: float) -> FloatArray:
+        """``θ(x)`` at one ``x`` without a SciPy call (for control loops) [rad]."""
+        x = min(max(x, 0.0), 1.0)
+        grid = self._grid
+        i = min(max(bisect.bisect_right(grid, x) - 1, 0), len(grid) - 2)
+        d = x - grid[i]
+        c = self._c[i]
+        return np.asarray(((c[0] * d + c[1]) * d + c[2]) * d + c[3], dtype=float)
 
     def velocity(self, x: float | FloatArray) -> FloatArray:
         """``θ'(x) = dθ/dx`` [rad]."""

@@ -9,6 +9,7 @@ from numpy.typing import NDArray
 from exobench.errors import SimulationError
 from exobench.robot.interface import JointCommand, Sensors, Wrench
 from exobench.sim.ground_truth import GroundTruthLog, RowLog
+from exobench.sim.joint_servo import JointServo
 from exobench.sim.scene import Scene
 from exobench.sim.sensor_noise import SensorNoise
 
@@ -37,6 +38,14 @@ class MujocoPlant:
         self.device_truth = self._new_device_log()
         self.record_truth = record_truth
         self._substeps = scene.config.substeps
+        self.servo = JointServo(
+            scene.kp,
+            scene.kd,
+            scene.effort_limit,
+            scene.qpos_index,
+            scene.dof_index,
+            scene.actuator_index,
+        )
         self._pos = np.array(
             [scene.sensor_slice(f"{n}_pos").start for n in scene.robot.joint_names]
         )
@@ -92,7 +101,8 @@ class MujocoPlant:
             x, y, z, w = q[3:7]
             self.data.qpos[3:7] = [w, x, y, z]
         self.data.qpos[self.scene.qpos_index] = joints
-        self.data.ctrl[self.scene.actuator_index] = joints
+        self.servo.reset(joints)
+        self.servo.apply(self.data, 1.0)
         mujoco.mj_kinematics(self.model, self.data)
         for device in self.scene.devices:
             device.reset(self.data)
@@ -136,10 +146,11 @@ class MujocoPlant:
                 f"joint command must be {self.scene.robot.n_joints} finite angles, "
                 f"got shape {targets.shape}"
             )
-        self.data.ctrl[self.scene.actuator_index] = targets
+        self.servo.set_target(targets, self.control_period_s)
         model, data, devices = self.model, self.data, self.scene.devices
         dt = model.opt.timestep
-        for _ in range(self._substeps):
+        for substep in range(self._substeps):
+            self.servo.apply(data, (substep + 1) / self._substeps)
             # A step evaluates everything (contacts, CoM, sensors, device forces) at the state it
             # starts from, so a truth row is that starting state and the forces acting during it.
             base = data.qpos[:7].copy() if self.scene.free_joint else None

@@ -305,18 +305,14 @@ def build_scene(
         joint.frictionloss = dynamics.frictionloss_Nm
         gains = servo_gains(robot, config, name)
         kp[i], kd[i] = gains.kp_Nm_per_rad, gains.kd_Nms_per_rad
-        gainprm = np.zeros(10)
-        gainprm[0] = kp[i]
-        biasprm = np.zeros(10)
-        biasprm[1], biasprm[2] = -kp[i], -kd[i]
+        # A torque motor: the PD law runs in `JointServo` at the physics rate.
         spec.add_actuator(
             name=f"{name}_servo",
             target=name,
             trntype=mujoco.mjtTrn.mjTRN_JOINT,
             gaintype=mujoco.mjtGain.mjGAIN_FIXED,
-            biastype=mujoco.mjtBias.mjBIAS_AFFINE,
-            gainprm=list(gainprm),
-            biasprm=list(biasprm),
+            biastype=mujoco.mjtBias.mjBIAS_NONE,
+            gainprm=[1.0] + [0.0] * 9,
             forcelimited=1,
             forcerange=[-effort[i], effort[i]],
         )

@@ -52,7 +52,8 @@ def render_snapshot(
 
     Args:
         model_xml: The scene as MJCF (``MjSpec.to_xml()``).
-        qpos: MuJoCo configuration to show.
+        qpos: MuJoCo configuration to show, or one per row for a strip of postures side by
+            side (each ``width`` wide).
         path: The PNG to write.
         width: Image width [px].
         height: Image height [px].

@@ -1,4 +1,6 @@
-"""Child process that renders one snapshot with the GL backend named in ``MUJOCO_GL``.
+"""Child process that renders a snapshot with the GL backend named in ``MUJOCO_GL``.
+
+A QPOS file with one row per posture renders a strip: the postures side by side in one PNG.
 
 Usage: ``python -m exobench.sim.snapshot_worker SCENE.xml QPOS.npy OUT.png W H AZ EL DIST X Y Z``.
 """
@@ -20,14 +22,18 @@ def main(argv: list[str]) -> int:
     azimuth, elevation, distance, x, y, z = (float(a) for a in argv[5:11])
     model = mujoco.MjModel.from_xml_path(xml)
     data = mujoco.MjData(model)
-    data.qpos[:] = np.load(qpos_file)
-    mujoco.mj_forward(model, data)
+    postures = np.atleast_2d(np.load(qpos_file))
     camera = mujoco.MjvCamera()
     camera.azimuth, camera.elevation, camera.distance = azimuth, elevation, distance
     camera.lookat[:] = [x, y, z]
+    images = []
     with mujoco.Renderer(model, height=height, width=width) as renderer:
-        renderer.update_scene(data, camera=camera)
-        image = renderer.render()
+        for qpos in postures:
+            data.qpos[:] = qpos
+            mujoco.mj_forward(model, data)
+            renderer.update_scene(data, camera=camera)
+            images.append(renderer.render().copy())
+    image = np.hstack(images)
     if image.max() == 0:
         print("rendered an all-black image", file=sys.stderr)
         return 1

@@ -1,0 +1,50 @@
+"""`TrajectoryPlaybackController`: the servos play back recorded joint angles (Chapter 6)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from exobench.errors import SimulationError
+from exobench.motion.trajectory import JointTrajectory
+from exobench.robot.interface import JointCommand, Sensors
+
+FloatArray = NDArray[np.float64]
+
+
+class TrajectoryPlaybackController:
+    """Commands the trajectory's angles at the sensors' time (linear between samples).
+
+    Before the first sample it holds the first, after the last the last; joints the trajectory
+    does not name hold ``rest_rad``.
+
+    Args:
+        trajectory: The angles to play back.
+        joint_names: All joints of the robot, in command order.
+        rest_rad: Angles of the other joints [rad].
+    """
+
+    def __init__(
+        self, trajectory: JointTrajectory, joint_names: tuple[str, ...], rest_rad: FloatArray
+    ) -> None:
+        self.trajectory = trajectory
+        self.index = np.array([joint_names.index(n) for n in trajectory.joint_names])
+        self.rest = np.asarray(rest_rad, dtype=float).copy()
+        self._start_s: float | None = None
+
+    def reset(self, start_time_s: float = 0.0) -> None:
+        """Play the trajectory's first sample at ``start_time_s`` [s]."""
+        self._start_s = start_time_s - float(self.trajectory.times_s[0])
+
+    def step(self, sensors: Sensors) -> JointCommand:
+        """The recorded angles at the current time."""
+        if self._start_s is None:
+            raise SimulationError("TrajectoryPlaybackController.step called before reset")
+        times = self.trajectory.times_s
+        t = min(max(sensors.time_s - self._start_s, float(times[0])), float(times[-1]))
+        i = min(int(np.searchsorted(times, t, side="right")) - 1, times.size - 2)
+        w = (t - float(times[i])) / float(times[i + 1] - times[i])
+        samples = self.trajectory.positions_rad
+        positions = self.rest.copy()
+        positions[self.index] = (1.0 - w) * samples[i] + w * samples[i + 1]
+        return JointCommand(positions_rad=positions)

@@ -1,0 +1,1 @@
+"""Estimators: plain objects with ``reset`` and ``step`` that see only sensors and the model."""

@@ -1,0 +1,72 @@
+"""`JointServo`: the HRP-4-like position servo of every joint, run at the physics rate.
+
+Each control period the servo's reference moves linearly from the previous command to the new
+one, and its velocity reference is that ramp's slope, as a servo driver interpolates set-points:
+
+    q_ref(t) = q_prev + s (q_cmd − q_prev),  q̇_ref = (q_cmd − q_prev) / T,  s ∈ (0, 1]
+    τ = clip(kp (q_ref − q) + kd (q̇_ref − q̇), ±τ_max)
+
+so that tracking a moving reference costs no damping torque (a PD on the absolute velocity would
+resist every motion by ``kd q̇``). ``τ`` drives a MuJoCo motor actuator and is what the joint
+torque ("current") sensor reports.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+
+class JointServo:
+    """PD servos with a velocity reference, saturated at the effort limits.
+
+    Args:
+        kp: Proportional gains [N·m/rad].
+        kd: Derivative gains [N·m·s/rad].
+        effort_limit: Saturation [N·m].
+        qpos_index: ``qpos`` address of each joint.
+        dof_index: ``qvel`` address of each joint.
+        actuator_index: Motor actuator of each joint.
+    """
+
+    def __init__(
+        self,
+        kp: FloatArray,
+        kd: FloatArray,
+        effort_limit: FloatArray,
+        qpos_index: IntArray,
+        dof_index: IntArray,
+        actuator_index: IntArray,
+    ) -> None:
+        self.kp, self.kd, self.limit = kp, kd, effort_limit
+        self.qpos_index, self.dof_index, self.actuator_index = qpos_index, dof_index, actuator_index
+        self.previous = np.zeros(kp.size)
+        self.target = np.zeros(kp.size)
+        self.velocity_reference = np.zeros(kp.size)
+
+    def reset(self, positions_rad: FloatArray) -> None:
+        """Hold ``positions_rad`` at rest."""
+        self.previous = np.asarray(positions_rad, dtype=float).copy()
+        self.target = self.previous.copy()
+        self.velocity_reference = np.zeros_like(self.target)
+
+    def set_target(self, positions_rad: FloatArray, period_s: float) -> None:
+        """Start a new control period towards ``positions_rad``, reached at its end."""
+        self.previous = self.target
+        self.target = np.asarray(positions_rad, dtype=float)
+        self.velocity_reference = (self.target - self.previous) / period_s
+
+    def torques(self, data: mujoco.MjData, fraction: float) -> FloatArray:
+        """Servo torques at ``fraction`` of the control period, from the current state [N·m]."""
+        reference = self.previous + fraction * (self.target - self.previous)
+        torque = self.kp * (reference - data.qpos[self.qpos_index])
+        torque += self.kd * (self.velocity_reference - data.qvel[self.dof_index])
+        return np.asarray(np.clip(torque, -self.limit, self.limit), dtype=float)
+
+    def apply(self, data: mujoco.MjData, fraction: float) -> None:
+        """Write the servo torques to the motor actuators."""
+        data.ctrl[self.actuator_index] = self.torques(data, fraction)

@@ -12,6 +12,7 @@ from typing import Any
 import mujoco
 import numpy as np
 import pinocchio as pin
+from threadpoolctl import threadpool_limits
 
 from exobench import __version__
 from exobench.devices import PneumaticLumbarConfig
@@ -110,10 +111,11 @@ def vector_field_query_us(
         x = np.linspace(0.0, 1.0, n)
         field = VectorField(x, -90.0 * np.cos(3.0 * np.pi * x) ** 2)
         states = np.column_stack([rng.uniform(0, 1, queries), rng.uniform(-100, 10, queries)])
-        start = time.perf_counter()
-        for xs, tau in states:
-            field.at(float(xs), float(tau))
-        results[str(n)] = (time.perf_counter() - start) / queries * 1e6
+        with threadpool_limits(limits=1, user_api="openmp"):
+            start = time.perf_counter()
+            for xs, tau in states:
+                field.at(float(xs), float(tau))
+            results[str(n)] = (time.perf_counter() - start) / queries * 1e6
     return results
 
 

@@ -7,12 +7,14 @@ world. The run records what the sensors reported, the controller's state (``x``,
 
 from __future__ import annotations
 
+import gc
 import time
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import Field
+from threadpoolctl import threadpool_limits
 
 from exobench.control.path_command import PathCommand
 from exobench.control.torque_tracking import TorqueTrackingConfig, TorqueTrackingController
@@ -228,8 +230,16 @@ def run_lift(
         steps = round(config.duration_s / config.sim.control_period_s)
         rows, state, postures, step_us = [], [], [], []
         j = setup.joint_index
+        # As a real-time loop would: no collector pauses inside the control steps, and no
+        # OpenMP thread team (pykdtree's) waking up for single-point queries, which costs
+        # milliseconds now and then on a busy machine.
+        gc.collect()
+        gc.freeze()
         start = time.perf_counter()
-        with progress_bar("run", steps, enabled=show_progress) as advance:
+        with (
+            threadpool_limits(limits=1, user_api="openmp"),
+            progress_bar("run", steps, enabled=show_progress) as advance,
+        ):
             for k in range(steps):
                 rows.append(sensor_row(sensors))
                 tick = time.perf_counter()
@@ -243,12 +253,14 @@ def run_lift(
                 step_us.append((time.perf_counter() - tick) * 1e6)
                 x = controller.x
                 state.append(
-                    (
-                        sensors.time_s,
-                        x,
-                        controller.x_rate,
-                        setup.observer.estimate_Nm,
-                        setup.reference.scalar(x)[0],
+                    np.array(
+                        (
+                            sensors.time_s,
+                            x,
+                            controller.x_rate,
+                            setup.observer.estimate_Nm,
+                            setup.reference.scalar(x)[0],
+                        )
                     )
                 )
                 plant.command(command)
@@ -257,6 +269,7 @@ def run_lift(
                     postures.append((sensors.time_s, x, plant.data.qpos.copy()))
                 advance()
         wall_s = time.perf_counter() - start
+        gc.unfreeze()
         rows.append(sensor_row(sensors))
         series = np.vstack(rows)
         controller_log = np.array(state)

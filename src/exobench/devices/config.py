@@ -81,8 +81,8 @@ class McKibbenConfig(StrictConfig):
     """One McKibben muscle per side, pulling a lever on the thigh arm.
 
     The defaults size the device for JVRC-1: at 0.3 MPa it carries the trunk with 2 kg at each
-    wrist from a 52° waist bend to upright with 5–15 N·m to spare at the waist (the lever
-    points back and up so that the moment arm is largest when bent), as a lift needs.
+    wrist along the built-in lift (52° waist bend to upright) with 3–7 N·m to spare at the waist
+    (the lever points back and up so that the moment arm is largest when bent), as a lift needs.
 
     The muscle runs from an anchor on the back frame, ``length_above_lever_m`` above the lever
     tip (at hinge angle 0), to the tip of a lever of radius ``lever_radius_m`` rigid with the arm.

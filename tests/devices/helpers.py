@@ -6,7 +6,7 @@ import numpy as np
 
 from exobench.devices import build_device
 from exobench.experiments.posture_config import PostureConfig
-from exobench.experiments.stand import wrist_loads
+from exobench.experiments.robot_config import wrist_loads
 from exobench.robot.interface import JointCommand
 from exobench.robot.model import load_robot_model
 from exobench.sim.plant import MujocoPlant

@@ -4,7 +4,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from exobench.experiments.stand import wrist_loads
+from exobench.experiments.robot_config import wrist_loads
 from exobench.motion.lift import LiftMotionConfig, lift_trajectory
 from exobench.robot.floating_base import configuration_with_foot_fixed
 from exobench.robot.model import load_robot_model

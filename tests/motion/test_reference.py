@@ -2,7 +2,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from exobench.experiments.stand import wrist_loads
+from exobench.experiments.robot_config import wrist_loads
 from exobench.motion.lift import lift_trajectory
 from exobench.motion.path import JointPath
 from exobench.motion.reference import (

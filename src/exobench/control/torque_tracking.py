@@ -25,10 +25,10 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from pydantic import Field
 
 from exobench.control.path_command import PathCommand
+from exobench.control.path_parameter import PathParameter
 from exobench.errors import SimulationError
 from exobench.io.config_file import StrictConfig
 from exobench.motion.path_table import PathTable
@@ -81,14 +81,27 @@ class TorqueTrackingController:
         self.config = config or TorqueTrackingConfig()
         trend = float(reference.values[-1, 0] - reference.values[0, 0])
         self._trend_sign = 1.0 if trend >= 0 else -1.0
-        self.x = 0.0
-        self.x_rate = 0.0
+        c = self.config
+        self.parameter = PathParameter(period_s, c.smoothing, c.max_speed_per_s)
         self._started = False
+
+    @property
+    def x(self) -> float:
+        """The path parameter [-]."""
+        return self.parameter.x
+
+    @x.setter
+    def x(self, value: float) -> None:
+        self.parameter.x = value
+
+    @property
+    def x_rate(self) -> float:
+        """Its rate [1/s]."""
+        return self.parameter.rate
 
     def reset(self, x: float = 0.0) -> None:
         """Start at ``x``, at rest."""
-        self.x = min(max(x, 0.0), 1.0)
-        self.x_rate = 0.0
+        self.parameter.reset(x)
         self._started = True
 
     def path_step(self, torque_Nm: float) -> float:
@@ -105,14 +118,6 @@ class TorqueTrackingController:
         """Update ``x`` from the joint torque and command ``θ(x)``."""
         if not self._started:
             raise SimulationError("TorqueTrackingController.step called before reset")
-        c = self.config
         torque = float(sensors.joint_torques_Nm[self.joint_index])
-        target = c.rate_per_s * self.path_step(torque)
-        rate = c.smoothing * self.x_rate + (1.0 - c.smoothing) * target
-        rate = float(np.clip(rate, -c.max_speed_per_s, c.max_speed_per_s))
-        x = self.x + rate * self.period_s
-        if x <= 0.0 or x >= 1.0:
-            # At an end, a push outwards is absorbed instead of winding up the rate.
-            x, rate = min(max(x, 0.0), 1.0), 0.0
-        self.x, self.x_rate = x, rate
-        return self.command.at(self.x)
+        x = self.parameter.advance(self.config.rate_per_s * self.path_step(torque))
+        return self.command.at(x)

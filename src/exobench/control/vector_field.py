@@ -7,10 +7,10 @@ the field at ``(x, τ̂_ast)`` gives ``ẋ`` (smoothed, bounded); ``x`` is integ
 
 from __future__ import annotations
 
-import numpy as np
 from pydantic import Field
 
 from exobench.control.path_command import PathCommand
+from exobench.control.path_parameter import PathParameter
 from exobench.errors import SimulationError
 from exobench.estimation.assist_observer import AssistTorqueObserver
 from exobench.io.config_file import StrictConfig
@@ -57,15 +57,24 @@ class VectorFieldTracker:
         self.joint_index = joint_index
         self.period_s = period_s
         self.config = config or VectorFieldTrackerConfig()
-        self.x = 0.0
-        self.x_rate = 0.0
+        c = self.config
+        self.parameter = PathParameter(period_s, c.smoothing, c.max_speed_per_s)
         self.assist_Nm = 0.0
         self._started = False
 
+    @property
+    def x(self) -> float:
+        """The path parameter [-]."""
+        return self.parameter.x
+
+    @property
+    def x_rate(self) -> float:
+        """Its rate [1/s]."""
+        return self.parameter.rate
+
     def reset(self, sensors: Sensors, x: float = 0.0) -> None:
         """Start at ``x`` at rest, the observer initialized from the current readings."""
-        self.x = min(max(x, 0.0), 1.0)
-        self.x_rate = 0.0
+        self.parameter.reset(x)
         j = self.joint_index
         self.assist_Nm = self.observer.reset(
             self.x,
@@ -84,12 +93,5 @@ class VectorFieldTracker:
             float(sensors.joint_torques_Nm[j]),
             float(sensors.joint_velocities_rad_s[j]),
         )
-        target = self.field.at(self.x, self.assist_Nm).x_rate
-        c = self.config
-        rate = c.smoothing * self.x_rate + (1.0 - c.smoothing) * target
-        rate = float(np.clip(rate, -c.max_speed_per_s, c.max_speed_per_s))
-        x = self.x + rate * self.period_s
-        if x <= 0.0 or x >= 1.0:
-            x, rate = min(max(x, 0.0), 1.0), 0.0
-        self.x, self.x_rate = x, rate
-        return self.command.at(self.x)
+        x = self.parameter.advance(self.field.at(self.x, self.assist_Nm).x_rate)
+        return self.command.at(x)

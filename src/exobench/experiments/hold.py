@@ -23,11 +23,11 @@ from exobench.experiments.posture_config import PostureConfig
 from exobench.experiments.robot_config import RobotConfig
 from exobench.experiments.run_outputs import record_snapshot, write_run_tables
 from exobench.experiments.sensor_table import sensor_columns
-from exobench.experiments.stand import GRAVITY_M_S2, wrist_loads
+from exobench.experiments.stand import GRAVITY_M_S2
 from exobench.io.config_file import StrictConfig
 from exobench.io.run_directory import run_directory, write_json
 from exobench.io.timeseries import write_timeseries_csv
-from exobench.robot.model import RobotModel, load_robot_model
+from exobench.robot.model import RobotModel
 from exobench.sim.config import SimConfig
 from exobench.sim.fall_detection import detect_fall
 from exobench.sim.plant import MujocoPlant
@@ -136,11 +136,7 @@ def run_hold(
     Returns:
         The summary (also written as ``summary.json``).
     """
-    robot = load_robot_model(
-        config.robot.resolve(),
-        fixed_base=config.sim.fixed_base,
-        point_masses=wrist_loads(config.load_kg_per_wrist),
-    )
+    robot = config.robot.load(config.sim.fixed_base, config.load_kg_per_wrist)
     devices = [build_device(robot, config.device)] if config.device is not None else []
     with run_directory(out, overwrite) as partial:
         scene = build_scene(robot, config.sim, devices)

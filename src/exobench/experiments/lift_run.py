@@ -27,7 +27,6 @@ from exobench.experiments.progress import progress_bar
 from exobench.experiments.robot_config import RobotConfig
 from exobench.experiments.run_outputs import record_snapshot, write_run_tables
 from exobench.experiments.sensor_table import sensor_columns, sensor_row
-from exobench.experiments.stand import wrist_loads
 from exobench.io.config_file import StrictConfig
 from exobench.io.run_directory import run_directory, write_json
 from exobench.io.timeseries import write_timeseries_csv
@@ -41,7 +40,7 @@ from exobench.motion.reference import (
 )
 from exobench.motion.trajectory import JointTrajectory
 from exobench.motion.vector_field import VectorField, VectorFieldConfig
-from exobench.robot.model import RobotModel, load_robot_model
+from exobench.robot.model import RobotModel
 from exobench.sim.config import SimConfig
 from exobench.sim.fall_detection import detect_fall
 from exobench.sim.plant import MujocoPlant
@@ -210,11 +209,7 @@ def run_lift(
     Returns:
         The summary (also written as ``summary.json``).
     """
-    robot = load_robot_model(
-        config.robot.resolve(),
-        fixed_base=config.sim.fixed_base,
-        point_masses=wrist_loads(config.load_kg_per_wrist),
-    )
+    robot = config.robot.load(config.sim.fixed_base, config.load_kg_per_wrist)
     setup = LiftSetup(robot, config)
     devices = [build_device(robot, config.device)] if config.device is not None else []
     with run_directory(out, overwrite) as partial:

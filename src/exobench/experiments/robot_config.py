@@ -9,6 +9,18 @@ from pydantic import Field
 from exobench.io.config_file import StrictConfig
 from exobench.robot.description import RobotDescription
 from exobench.robot.jvrc1 import jvrc1_description
+from exobench.robot.model import RobotModel, load_robot_model
+from exobench.robot.point_mass import PointMass
+
+
+def wrist_loads(mass_kg: float) -> list[PointMass]:
+    """Point masses of ``mass_kg`` at each wrist (none for zero)."""
+    if mass_kg == 0.0:
+        return []
+    return [
+        PointMass("load_right_wrist", "right_wrist", mass_kg),
+        PointMass("load_left_wrist", "left_wrist", mass_kg),
+    ]
 
 
 class RobotConfig(StrictConfig):
@@ -24,6 +36,12 @@ class RobotConfig(StrictConfig):
     urdf: Path | None = None
     description: Path | None = None
     knee_bend_rad: float | None = Field(default=None, ge=0.0, le=1.5)
+
+    def load(self, fixed_base: bool, load_kg_per_wrist: float) -> RobotModel:
+        """The robot model, with ``load_kg_per_wrist`` at each wrist as point masses."""
+        return load_robot_model(
+            self.resolve(), fixed_base=fixed_base, point_masses=wrist_loads(load_kg_per_wrist)
+        )
 
     def resolve(self) -> RobotDescription:
         """The robot description this config names."""

@@ -15,8 +15,7 @@ from exobench.experiments.run_outputs import record_snapshot, write_run_tables
 from exobench.experiments.sensor_table import sensor_columns
 from exobench.io.config_file import StrictConfig
 from exobench.io.run_directory import run_directory, write_json
-from exobench.robot.model import RobotModel, load_robot_model
-from exobench.robot.point_mass import PointMass
+from exobench.robot.model import RobotModel
 from exobench.robot.standing_posture import solve_standing_posture
 from exobench.sim.config import SimConfig
 from exobench.sim.fall_detection import detect_fall
@@ -46,16 +45,6 @@ class StandConfig(StrictConfig):
     snapshot: bool = True
 
 
-def wrist_loads(mass_kg: float) -> list[PointMass]:
-    """Point masses of ``mass_kg`` at each wrist (none for zero)."""
-    if mass_kg == 0.0:
-        return []
-    return [
-        PointMass("load_right_wrist", "right_wrist", mass_kg),
-        PointMass("load_left_wrist", "left_wrist", mass_kg),
-    ]
-
-
 def run_stand(
     config: StandConfig, out: Path, *, overwrite: bool = False, show_progress: bool = True
 ) -> dict[str, Any]:
@@ -70,11 +59,7 @@ def run_stand(
     Returns:
         The summary (also written as ``summary.json``).
     """
-    robot = load_robot_model(
-        config.robot.resolve(),
-        fixed_base=config.sim.fixed_base,
-        point_masses=wrist_loads(config.load_kg_per_wrist),
-    )
+    robot = config.robot.load(config.sim.fixed_base, config.load_kg_per_wrist)
     with run_directory(out, overwrite) as partial:
         scene = build_scene(robot, config.sim)
         posture = solve_standing_posture(robot, config.robot.knee_bend_rad)

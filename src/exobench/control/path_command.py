@@ -24,9 +24,12 @@ class PathCommand:
         self.path = path
         self.index = np.array([joint_names.index(n) for n in path.joint_names])
         self.rest = np.asarray(rest_rad, dtype=float).copy()
+        self._all = path.joint_names == tuple(joint_names)
 
     def at(self, x: float) -> JointCommand:
         """The command that puts the robot at ``θ(x)``."""
+        if self._all:
+            return JointCommand(positions_rad=self.path.position_at(x))
         positions = self.rest.copy()
         positions[self.index] = self.path.position_at(x)
         return JointCommand(positions_rad=positions)

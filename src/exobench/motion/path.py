@@ -42,7 +42,8 @@ class JointPath:
         self._spline = CubicSpline(self.x_samples, self.samples, axis=0, bc_type=boundary)
         self._d1 = self._spline.derivative(1)
         self._d2 = self._spline.derivative(2)
-        self._c = np.ascontiguousarray(np.asarray(self._spline.c).transpose(1, 0, 2))
+        # Per interval, (joints x 4) cubic coefficients: θ = c @ (d³, d², d, 1).
+        self._c = np.ascontiguousarray(np.asarray(self._spline.c).transpose(1, 2, 0))
         self._grid = [float(v) for v in self.x_samples]
         start = times[0]
         span = times[-1] - times[0]
@@ -65,8 +66,7 @@ class JointPath:
         grid = self._grid
         i = min(max(bisect.bisect_right(grid, x) - 1, 0), len(grid) - 2)
         d = x - grid[i]
-        c = self._c[i]
-        return np.asarray(((c[0] * d + c[1]) * d + c[2]) * d + c[3], dtype=float)
+        return np.asarray(self._c[i] @ np.array((d * d * d, d * d, d, 1.0)), dtype=float)
 
     def velocity(self, x: float | FloatArray) -> FloatArray:
         """``θ'(x) = dθ/dx`` [rad]."""

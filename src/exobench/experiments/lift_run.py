@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import gc
 import time
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -20,6 +21,7 @@ from exobench.control.path_command import PathCommand
 from exobench.control.torque_tracking import TorqueTrackingConfig, TorqueTrackingController
 from exobench.control.vector_field import VectorFieldTracker, VectorFieldTrackerConfig
 from exobench.devices import DeviceConfig, PneumaticLumbarConfig, build_device
+from exobench.devices.base import SimulatedDevice
 from exobench.devices.schedule import SwitchEvent, SwitchSchedule
 from exobench.errors import RobotModelError
 from exobench.estimation.assist_observer import AssistTorqueObserver, Initialization
@@ -45,7 +47,7 @@ from exobench.sim.config import SimConfig
 from exobench.sim.fall_detection import detect_fall
 from exobench.sim.plant import MujocoPlant
 from exobench.sim.scene import build_scene
-from exobench.sim.snapshot import render_snapshot, scene_xml
+from exobench.sim.snapshot import SnapshotResult, render_snapshot, scene_xml
 
 CONTROLLER_COLUMNS = ("time_s", "x", "x_rate_per_s", "assist_estimate_Nm", "reference_Nm")
 MOVING = 0.005
@@ -139,6 +141,7 @@ class LiftSetup:
     """
 
     def __init__(self, robot: RobotModel, config: LiftRunConfig) -> None:
+        self.robot = robot
         joint = robot.description.waist_pitch_joint
         if joint is None:
             raise RobotModelError(f"{robot.description.name} names no waist pitch joint")
@@ -195,45 +198,68 @@ def _phase(trajectory: JointTrajectory, name: str) -> JointTrajectory:
     )
 
 
-def run_lift(
-    config: LiftRunConfig, out: Path, *, overwrite: bool = False, show_progress: bool = True
-) -> dict[str, Any]:
-    """Run the scenario and write its run directory.
+@dataclass
+class LiftRecording:
+    """What a lift run recorded.
+
+    Attributes:
+        plant: The plant after the run (scene, truth logs).
+        series: Sensor readings, one row per control period (`sensor_columns`).
+        controller_log: Rows of `CONTROLLER_COLUMNS`.
+        postures: (time, x, MuJoCo qpos) every 20 control periods.
+        step_us: Duration of each control step [µs].
+        wall_s: Wall time of the loop [s].
+    """
+
+    plant: MujocoPlant
+    series: np.ndarray
+    controller_log: np.ndarray
+    postures: list[tuple[float, float, np.ndarray]]
+    step_us: list[float]
+    wall_s: float
+
+
+def simulate_lift(
+    setup: LiftSetup,
+    config: LiftRunConfig,
+    devices: list[SimulatedDevice],
+    show_progress: bool = True,
+    label: str = "run",
+) -> LiftRecording:
+    """Run the scenario's control loop in the simulated world.
 
     Args:
+        setup: The controller side.
         config: The scenario.
-        out: The run directory to create.
-        overwrite: Replace ``out`` if it exists.
-        show_progress: Show a progress bar on stderr.
+        devices: The devices the robot wears.
+        show_progress: Show a progress bar.
+        label: Label of the progress bar.
 
     Returns:
-        The summary (also written as ``summary.json``).
+        The recording.
     """
-    robot = config.robot.load(config.sim.fixed_base, config.load_kg_per_wrist)
-    setup = LiftSetup(robot, config)
-    devices = [build_device(robot, config.device)] if config.device is not None else []
-    with run_directory(out, overwrite) as partial:
-        scene = build_scene(robot, config.sim, devices)
-        plant = MujocoPlant(scene, setup.start.q)
-        controller = setup.controller
-        sensors = plant.read()
-        if isinstance(controller, VectorFieldTracker):
-            controller.reset(sensors, 0.0)
-        else:
-            controller.reset(0.0)
-            setup.observer.reset(0.0, float(sensors.joint_torques_Nm[setup.joint_index]), 0.0)
-        steps = round(config.duration_s / config.sim.control_period_s)
-        rows, state, postures, step_us = [], [], [], []
-        j = setup.joint_index
-        # As a real-time loop would: no collector pauses inside the control steps, and no
-        # OpenMP thread team (pykdtree's) waking up for single-point queries, which costs
-        # milliseconds now and then on a busy machine.
-        gc.collect()
-        gc.freeze()
-        start = time.perf_counter()
+    scene = build_scene(setup.robot, config.sim, devices)
+    plant = MujocoPlant(scene, setup.start.q)
+    controller = setup.controller
+    sensors = plant.read()
+    if isinstance(controller, VectorFieldTracker):
+        controller.reset(sensors, 0.0)
+    else:
+        controller.reset(0.0)
+        setup.observer.reset(0.0, float(sensors.joint_torques_Nm[setup.joint_index]), 0.0)
+    steps = round(config.duration_s / config.sim.control_period_s)
+    rows, state, postures, step_us = [], [], [], []
+    j = setup.joint_index
+    # As a real-time loop would: no collector pauses inside the control steps, and no OpenMP
+    # thread team (pykdtree's) waking up for single-point queries, which costs milliseconds
+    # now and then on a busy machine.
+    gc.collect()
+    gc.freeze()
+    start = time.perf_counter()
+    try:
         with (
             threadpool_limits(limits=1, user_api="openmp"),
-            progress_bar("run", steps, enabled=show_progress) as advance,
+            progress_bar(label, steps, enabled=show_progress) as advance,
         ):
             for k in range(steps):
                 rows.append(sensor_row(sensors))
@@ -263,11 +289,33 @@ def run_lift(
                 if k % 20 == 0:
                     postures.append((sensors.time_s, x, plant.data.qpos.copy()))
                 advance()
-        wall_s = time.perf_counter() - start
+    finally:
         gc.unfreeze()
-        rows.append(sensor_row(sensors))
-        series = np.vstack(rows)
-        controller_log = np.array(state)
+    wall_s = time.perf_counter() - start
+    rows.append(sensor_row(sensors))
+    return LiftRecording(plant, np.vstack(rows), np.array(state), postures, step_us, wall_s)
+
+
+def run_lift(
+    config: LiftRunConfig, out: Path, *, overwrite: bool = False, show_progress: bool = True
+) -> dict[str, Any]:
+    """Run the scenario and write its run directory.
+
+    Args:
+        config: The scenario.
+        out: The run directory to create.
+        overwrite: Replace ``out`` if it exists.
+        show_progress: Show a progress bar on stderr.
+
+    Returns:
+        The summary (also written as ``summary.json``).
+    """
+    robot = config.robot.load(config.sim.fixed_base, config.load_kg_per_wrist)
+    setup = LiftSetup(robot, config)
+    devices = [build_device(robot, config.device)] if config.device is not None else []
+    with run_directory(out, overwrite) as partial:
+        record = simulate_lift(setup, config, devices, show_progress)
+        plant, series, controller_log = record.plant, record.series, record.controller_log
         truth = plant.truth.as_array()
         device_truth = plant.device_truth.as_array()
         summary = lift_summary(
@@ -281,10 +329,10 @@ def run_lift(
             device_truth,
         )
         summary["mujoco_warnings"] = plant.warning_count()
-        summary["wall_time_s"] = wall_s
-        summary["realtime_factor"] = config.duration_s / wall_s
-        summary["control_step_us_median"] = float(np.median(step_us))
-        summary["control_step_us_p99"] = float(np.percentile(step_us, 99))
+        summary["wall_time_s"] = record.wall_s
+        summary["realtime_factor"] = config.duration_s / record.wall_s
+        summary["control_step_us_median"] = float(np.median(record.step_us))
+        summary["control_step_us_p99"] = float(np.percentile(record.step_us, 99))
 
         write_run_tables(partial, config, robot, series, truth)
         write_timeseries_csv(partial / "controller.csv", CONTROLLER_COLUMNS, controller_log)
@@ -296,22 +344,29 @@ def run_lift(
         plot_run(partial / "run.png", robot, setup, series, controller_log, plant, device_truth)
         plot_interaction_plane(partial / "xtau.png", setup, controller_log)
         if config.render:
-            chosen = strip_postures(postures, setup.lift_end_x, setup.path)
-            shot = render_snapshot(
-                scene_xml(scene.spec),
-                np.array([q for _, _, q in chosen]),
-                partial / "strip.png",
-                width=320,
-                height=420,
-                azimuth_deg=90.0,
-                elevation_deg=-10.0,
-                distance_m=2.6,
-                lookat_m=(0.0, 0.0, 0.65),
-            )
+            chosen = strip_postures(record.postures, setup.lift_end_x, setup.path)
+            shot = render_strip(plant, chosen, partial / "strip.png")
             record_snapshot(summary, shot)
             summary["strip_times_s"] = [round(t, 2) for t, _, _ in chosen]
         write_json(partial / "summary.json", summary)
     return summary
+
+
+def render_strip(
+    plant: MujocoPlant, chosen: list[tuple[float, float, np.ndarray]], path: Path
+) -> SnapshotResult:
+    """Render postures side by side, seen from the robot's right."""
+    return render_snapshot(
+        scene_xml(plant.scene.spec),
+        np.array([q for _, _, q in chosen]),
+        path,
+        width=320,
+        height=420,
+        azimuth_deg=90.0,
+        elevation_deg=-10.0,
+        distance_m=2.6,
+        lookat_m=(0.0, 0.0, 0.65),
+    )
 
 
 def strip_postures(

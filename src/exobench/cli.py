@@ -146,6 +146,48 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return _report_run(summary, keys, config.render, args.out)
 
 
+def _evaluate(config: Any, out: Path, args: argparse.Namespace) -> int:
+    from exobench.evaluation.evaluate import run_evaluation
+    from exobench.io.run_directory import check_new_run_directory
+
+    check_new_run_directory(out, args.overwrite)
+    summary = run_evaluation(config, out, overwrite=args.overwrite, show_progress=not args.quiet)
+    for name in summary["condition_names"]:
+        condition = summary[name]
+        waist = (condition.get("assist") or {}).get("waist")
+        line = f"{name}: verdict {condition['verdict']}"
+        if waist:
+            line += (
+                f"; waist assist mean {waist['mean_Nm']:.1f} N·m, peak {waist['peak_Nm']:.1f} N·m, "
+                f"error vs truth {waist['truth_rms_error_pct'] or float('nan'):.2f} % RMS"
+            )
+        print(line)
+    wall, factor = summary["wall_time_s"], summary["realtime_factor"]
+    print(f"wall time {wall:.0f} s (real-time factor {factor:.2f})")
+    print(f"report: {out / 'report.html'}")
+    return 0
+
+
+def _cmd_demo(args: argparse.Namespace) -> int:
+    from exobench.evaluation.config import EvaluationConfig
+
+    return _evaluate(EvaluationConfig(), args.out, args)
+
+
+def _cmd_evaluate(args: argparse.Namespace) -> int:
+    from exobench.evaluation.config import EvaluationConfig
+    from exobench.io.config_file import load_config
+
+    return _evaluate(load_config(EvaluationConfig, args.config), args.out, args)
+
+
+def _cmd_report(args: argparse.Namespace) -> int:
+    from exobench.evaluation.evaluate import rebuild_report
+
+    print(f"report: {rebuild_report(args.folder)}")
+    return 0
+
+
 def _cmd_bench(args: argparse.Namespace) -> int:
     from exobench.bench import run_bench
     from exobench.io.run_directory import write_json
@@ -161,6 +203,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
 
 def _cmd_config_schema(args: argparse.Namespace) -> int:
+    from exobench.evaluation.config import EvaluationConfig
     from exobench.experiments.hold import HoldConfig
     from exobench.experiments.lift_run import LiftRunConfig
     from exobench.experiments.stand import StandConfig
@@ -170,6 +213,7 @@ def _cmd_config_schema(args: argparse.Namespace) -> int:
         "stand": StandConfig,
         "hold": HoldConfig,
         "run": LiftRunConfig,
+        "evaluate": EvaluationConfig,
     }
     print(json.dumps(schemas[args.experiment].model_json_schema(), indent=2))
     return 0
@@ -261,12 +305,38 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.set_defaults(handler=_cmd_run)
 
+    demo = commands.add_parser(
+        "demo",
+        help="the default evaluation: JVRC-1 wearing the pneumatic device, 4 kg and 6 kg",
+        description="Evaluate the bundled pneumatic lumbar device on JVRC-1 with 4 kg and 6 kg "
+        "(Chapter 6 protocol) and write an HTML report with its data.",
+    )
+    demo.add_argument("--out", type=Path, default=Path("runs/demo"), help="run directory")
+    demo.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
+    demo.add_argument("--quiet", action="store_true", help="no progress bars")
+    demo.set_defaults(handler=_cmd_demo)
+
+    evaluate = commands.add_parser(
+        "evaluate", help="evaluate a device from a YAML config (see config-schema evaluate)"
+    )
+    evaluate.add_argument("config", type=Path, help="the evaluation (YAML)")
+    evaluate.add_argument("--out", type=Path, required=True, help="run directory to create")
+    evaluate.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
+    evaluate.add_argument("--quiet", action="store_true", help="no progress bars")
+    evaluate.set_defaults(handler=_cmd_evaluate)
+
+    report = commands.add_parser("report", help="rebuild the HTML report of an evaluation")
+    report.add_argument("folder", type=Path, help="the evaluation's run directory")
+    report.set_defaults(handler=_cmd_report)
+
     bench = commands.add_parser("bench", help="measure simulator, model and loop speed; save JSON")
     bench.add_argument("--out", type=Path, required=True, help="JSON file to write")
     bench.set_defaults(handler=_cmd_bench)
 
     schema = commands.add_parser("config-schema", help="print the JSON schema of a config")
-    schema.add_argument("experiment", nargs="?", default="stand", choices=["stand", "hold", "run"])
+    schema.add_argument(
+        "experiment", nargs="?", default="stand", choices=["stand", "hold", "run", "evaluate"]
+    )
     schema.set_defaults(handler=_cmd_config_schema)
     return parser
 

@@ -1,0 +1,84 @@
+"""Configuration of an evaluation: the device, the conditions (loads), the motion, the tracker."""
+
+from __future__ import annotations
+
+from pydantic import Field
+
+from exobench.devices import DeviceConfig
+from exobench.experiments.lift_run import (
+    ControllerConfig,
+    LiftRunConfig,
+    VectorFieldControllerConfig,
+    _default_device,
+)
+from exobench.experiments.robot_config import RobotConfig
+from exobench.io.config_file import StrictConfig
+from exobench.motion.lift import LiftMotionConfig
+from exobench.sim.config import SimConfig
+
+
+class ConditionConfig(StrictConfig):
+    """One condition of the evaluation.
+
+    Attributes:
+        name: Short name (``4kg``).
+        load_kg: Total load, split over the wrists [kg].
+        target_pressure_MPa: Regulated pressure of a pneumatic device for this condition [MPa]
+            (null: the device's own).
+    """
+
+    name: str = Field(pattern=r"^[A-Za-z0-9_-]+$")
+    load_kg: float = Field(ge=0, le=20)
+    target_pressure_MPa: float | None = Field(default=None, ge=0, le=1)
+
+
+def _default_conditions() -> tuple[ConditionConfig, ...]:
+    # The thesis's 4 kg and 6 kg; the pressure that lifts JVRC-1 with 3 kg per wrist is higher.
+    return (
+        ConditionConfig(name="4kg", load_kg=4.0, target_pressure_MPa=0.3),
+        ConditionConfig(name="6kg", load_kg=6.0, target_pressure_MPa=0.35),
+    )
+
+
+class EvaluationConfig(StrictConfig):
+    """An evaluation of one device under several conditions.
+
+    Attributes:
+        device: The device evaluated (its schedule is the operator's switch).
+        conditions: The loads.
+        controller: The tracker of step 1 (vector field by default).
+        duration_s: Length of each step [s].
+        motion: The built-in lift.
+        robot: The robot.
+        sim: The simulated world.
+        render: Render the robot wearing the device.
+    """
+
+    device: DeviceConfig = Field(default_factory=_default_device)
+    conditions: tuple[ConditionConfig, ...] = Field(
+        default_factory=_default_conditions, min_length=1
+    )
+    controller: ControllerConfig = VectorFieldControllerConfig()
+    duration_s: float = Field(default=20.0, gt=0, le=600)
+    motion: LiftMotionConfig = LiftMotionConfig()
+    robot: RobotConfig = RobotConfig()
+    sim: SimConfig = SimConfig()
+    render: bool = True
+
+    def run_config(self, condition: ConditionConfig) -> LiftRunConfig:
+        """The step-1 scenario of a condition."""
+        device = self.device
+        if condition.target_pressure_MPa is not None and hasattr(device, "target_pressure_MPa"):
+            device = device.model_copy(
+                update={"target_pressure_MPa": condition.target_pressure_MPa}
+            )
+        return LiftRunConfig(
+            duration_s=self.duration_s,
+            controller=self.controller,
+            motion=self.motion,
+            load_kg_per_wrist=condition.load_kg / 2.0,
+            device=device,
+            robot=self.robot,
+            sim=self.sim,
+            render=self.render,
+        )

@@ -1,0 +1,142 @@
+"""The report's figures, drawn from a run directory's tables (thesis Figs. 6.2–6.8, 5.5)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from exobench.evaluation.metrics import ConditionTables, key_joints
+from exobench.robot.model import RobotModel
+
+Phases = dict[str, tuple[float, float]]
+PHASE_COLORS = {"lift": "tab:green", "hold": "tab:blue", "lower": "tab:red"}
+
+
+def _pyplot() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _shade(ax: Any, phases: Phases) -> None:
+    for name, (t0, t1) in phases.items():
+        ax.axvspan(t0, t1, color=PHASE_COLORS.get(name, "0.8"), alpha=0.08)
+
+
+def torque_comparison(
+    path: Path, robot: RobotModel, tables: ConditionTables, phases: Phases, title: str
+) -> None:
+    """Waist, hip and knee torque with and without the device (thesis Figs. 6.2–6.5)."""
+    plt = _pyplot()
+    keys = key_joints(robot)
+    joints = [keys[k] for k in ("waist", "hip_right", "knee_right") if k in keys]
+    fig, axes = plt.subplots(len(joints), 1, figsize=(8.5, 2.6 * len(joints)), sharex=True)
+    t = tables.with_device[:, 0]
+    for ax, joint in zip(np.atleast_1d(axes), joints, strict=True):
+        _shade(ax, phases)
+        ax.plot(t, tables.torque(tables.without_device, joint), label="without device (step 2)")
+        ax.plot(t, tables.torque(tables.with_device, joint), label="with device (step 1)")
+        ax.set_ylabel(f"{joint} [N·m]")
+        ax.grid(alpha=0.3)
+    np.atleast_1d(axes)[0].legend(loc="lower right", fontsize=8)
+    np.atleast_1d(axes)[0].set_title(f"{title}: joint torque (+ = joint's positive direction)")
+    np.atleast_1d(axes)[-1].set_xlabel("time [s] (shaded: lift, hold, lower)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def assist_by_condition(
+    path: Path, robot: RobotModel, conditions: dict[str, ConditionTables], phases: Phases
+) -> None:
+    """The extracted waist assist for each load, with the simulator's truth dashed."""
+    plt = _pyplot()
+    joint = robot.description.waist_pitch_joint or ""
+    index = 1 + robot.joint_names.index(joint)
+    fig, ax = plt.subplots(figsize=(8.5, 3.6))
+    for name, tables in conditions.items():
+        line = ax.plot(tables.assist[:, 0], tables.assist[:, index], label=f"{name}: extracted")
+        ax.plot(
+            tables.truth[:, 0],
+            tables.truth[:, index],
+            ls="--",
+            color=line[0].get_color(),
+            label=f"{name}: truth",
+        )
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel(f"{joint} assist [N·m]\n(− = extension: lifts the trunk)")
+    ax.set_title("Assist torque at the waist: without − with the device")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def all_joints(path: Path, robot: RobotModel, tables: ConditionTables, title: str) -> None:
+    """Every leg and waist joint with and without the device (thesis Figs. 6.7–6.8)."""
+    plt = _pyplot()
+    groups = robot.description.joint_groups
+    joints = [*groups.get("waist", ()), *groups.get("right_leg", ()), *groups.get("left_leg", ())]
+    joints = joints or list(robot.joint_names[:15])
+    cols = 5
+    rows = int(np.ceil(len(joints) / cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(15, 2.3 * rows), sharex=True)
+    t = tables.with_device[:, 0]
+    for ax, joint in zip(axes.ravel(), joints, strict=False):
+        ax.plot(t, tables.torque(tables.without_device, joint), lw=1, label="without")
+        ax.plot(t, tables.torque(tables.with_device, joint), lw=1, label="with")
+        ax.set_title(joint, fontsize=9)
+        ax.tick_params(labelsize=7)
+        ax.grid(alpha=0.3)
+    for ax in axes.ravel()[len(joints) :]:
+        ax.axis("off")
+    axes.ravel()[0].legend(fontsize=7)
+    fig.suptitle(f"{title}: all joint torques [N·m]")
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+
+
+def interaction_plane(path: Path, tables: ConditionTables, title: str) -> None:
+    """The x–τ plane of step 1: ``f_trg(x)`` and the state ``(x, τ̂_ast)``."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    ax.plot(tables.reference[:, 0], tables.reference[:, 1], lw=2, label="f_trg(x) (no device)")
+    ax.plot(tables.controller[:, 1], tables.controller[:, 3], lw=1, label="state (x, τ̂_ast)")
+    ax.set_xlabel("path parameter x [-]")
+    ax.set_ylabel("waist torque [N·m]")
+    ax.set_title(f"{title}: x–τ plane")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def assist_vs_flexion(path: Path, indices: dict[str, dict[str, Any]]) -> None:
+    """Assist torque against trunk flexion, per phase and condition (JIS-style)."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    for condition, values in indices.items():
+        for phase, rows in values["assist_vs_trunk_flexion"].items():
+            if rows:
+                ax.plot(
+                    [r["flexion_deg"] for r in rows],
+                    [-r["assist_Nm"] for r in rows],
+                    marker="o",
+                    label=f"{condition} {phase}",
+                )
+    ax.set_xlabel("trunk flexion [deg]")
+    ax.set_ylabel("assist torque [N·m] (+ = extension)")
+    ax.set_title("Assist against trunk flexion (approx. JIS B 8456-1)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)

@@ -1,0 +1,189 @@
+"""Step 3's numbers: phases, assist per phase and joint, accuracy against the ground truth."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from exobench.io.timeseries import read_timeseries_csv
+from exobench.robot.model import RobotModel
+
+MOVING = 0.005
+"""``x`` beyond which the robot counts as moving along the path [-]."""
+
+
+@dataclass(frozen=True)
+class ConditionTables:
+    """The tables of one condition's folder.
+
+    Attributes:
+        with_device: Step-1 sensor readings.
+        without_device: Step-2 sensor readings.
+        sensor_columns: Their column names.
+        assist: Time and assist per joint.
+        truth: Time and the device's generalized force per joint (step 1).
+        controller: Time, x, ẋ, τ̂_ast, f(x).
+        reference: x and f_trg(x).
+    """
+
+    with_device: np.ndarray
+    without_device: np.ndarray
+    sensor_columns: list[str]
+    assist: np.ndarray
+    truth: np.ndarray
+    controller: np.ndarray
+    reference: np.ndarray
+
+    @classmethod
+    def read(cls, folder: Path) -> ConditionTables:
+        """Read a condition folder written by `run_condition`."""
+        columns, with_device = read_timeseries_csv(folder / "with_device.csv")
+        return cls(
+            with_device=with_device,
+            without_device=read_timeseries_csv(folder / "without_device.csv")[1],
+            sensor_columns=columns,
+            assist=read_timeseries_csv(folder / "assist.csv")[1],
+            truth=read_timeseries_csv(folder / "device_truth.csv")[1],
+            controller=read_timeseries_csv(folder / "controller.csv")[1],
+            reference=read_timeseries_csv(folder / "reference.csv")[1],
+        )
+
+    def torque(self, table: np.ndarray, joint: str) -> np.ndarray:
+        """One joint's torque column of a sensor table."""
+        return table[:, self.sensor_columns.index(f"jointTorques_{joint}_Nm")]
+
+
+def key_joints(robot: RobotModel) -> dict[str, str]:
+    """The joints reported by name: waist, both hips, both knees."""
+    keys = {"waist": robot.description.waist_pitch_joint or ""}
+    for side, leg in robot.description.legs.items():
+        keys[f"hip_{side}"] = leg.hip
+        keys[f"knee_{side}"] = leg.knee
+    return {k: v for k, v in keys.items() if v}
+
+
+def find_phases(
+    times: np.ndarray, x: np.ndarray, lift_end_x: float, hold_end_x: float | None
+) -> dict[str, tuple[float, float]]:
+    """Lift, hold and lower from the path parameter of step 1.
+
+    Lift: from leaving ``x = 0`` to reaching the lift's end; hold: until the lowering starts
+    (past the hold's end in a sequence, or ``x`` decreasing on a lift-only path); lower: until
+    the path's end (or back at the start), else the end of the run.
+    """
+    phases: dict[str, tuple[float, float]] = {}
+    moving = np.flatnonzero(x > MOVING)
+    top = np.flatnonzero(x >= lift_end_x - MOVING)
+    if not moving.size or not top.size:
+        return phases
+    t_start, t_top = float(times[moving[0]]), float(times[top[0]])
+    phases["lift"] = (t_start, t_top)
+    after = top[0]
+    if hold_end_x is not None:
+        lowering = np.flatnonzero((x > hold_end_x + MOVING) & (np.arange(x.size) >= after))
+        done = np.flatnonzero(x >= 1.0 - MOVING)
+    else:
+        peak = np.maximum.accumulate(x)
+        lowering = np.flatnonzero((peak - x > MOVING) & (np.arange(x.size) >= after))
+        done = np.flatnonzero((x <= MOVING) & (np.arange(x.size) > after))
+    if not lowering.size:
+        phases["hold"] = (t_top, float(times[-1]))
+        return phases
+    t_lower = float(times[lowering[0]])
+    phases["hold"] = (t_top, t_lower)
+    ends = done[done >= lowering[0]]
+    phases["lower"] = (t_lower, float(times[ends[0]]) if ends.size else float(times[-1]))
+    return phases
+
+
+def _signed_peak(values: np.ndarray) -> float:
+    return float(values[np.argmax(np.abs(values))]) if values.size else float("nan")
+
+
+def joint_statistics(
+    tables: ConditionTables, joint: str, index: int, window: np.ndarray
+) -> dict[str, Any]:
+    """Mean and peak of the assist over a window, and its error against the truth."""
+    assist = tables.assist[window, 1 + index]
+    truth = tables.truth[window, 1 + index]
+    peak_truth = float(np.abs(truth).max())
+    peak_assist = float(np.abs(assist).max())
+    rms_error = float(np.sqrt(np.mean((assist - truth) ** 2)))
+    # A joint the device does not act on (the knees: its straps are above them) has no true
+    # peak to take a percentage of; its error is reported in N·m only.
+    relative = peak_truth > 1.0
+    return {
+        "joint": joint,
+        "mean_Nm": float(assist.mean()),
+        "peak_Nm": _signed_peak(assist),
+        "truth_mean_Nm": float(truth.mean()),
+        "truth_peak_Nm": _signed_peak(truth),
+        "truth_rms_error_Nm": rms_error,
+        "truth_rms_error_pct": 100.0 * rms_error / peak_truth if relative else None,
+        "truth_peak_error_pct": (
+            100.0 * abs(peak_assist - peak_truth) / peak_truth if relative else None
+        ),
+        "with_device_mean_Nm": float(tables.torque(tables.with_device, joint)[window].mean()),
+        "without_device_mean_Nm": float(tables.torque(tables.without_device, joint)[window].mean()),
+    }
+
+
+def condition_metrics(
+    robot: RobotModel, tables: ConditionTables, facts: dict[str, Any]
+) -> dict[str, Any]:
+    """Phases, per-phase and whole-motion assist for the key joints, accuracy, a verdict.
+
+    The verdict is ``ok`` only if neither step fell, the robot lifted (left the start and
+    reached the lift's end) and every number is finite; otherwise it says why, and the assist
+    figures are left out rather than shown as if valid.
+    """
+    times, x = tables.controller[:, 0], tables.controller[:, 1]
+    phases = find_phases(times, x, float(facts["lift_end_x"]), facts.get("hold_end_x"))
+    result: dict[str, Any] = {"phases_s": phases}
+    problems = [f"step 1: robot fell ({facts['step1_fall']})"] if facts.get("step1_fall") else []
+    if facts.get("step2_fall"):
+        problems.append(f"step 2: robot fell ({facts['step2_fall']})")
+    if "lift" not in phases:
+        reached, needed = float(x.max()), float(facts["lift_end_x"])
+        problems.append(
+            f"the device did not lift the robot (x reached {reached:.3f} of {needed:.3f})"
+        )
+    sample_times = tables.assist[:, 0]
+    if phases:
+        start = min(p[0] for p in phases.values())
+        end = max(p[1] for p in phases.values())
+        window = (sample_times >= start) & (sample_times <= end)
+    else:
+        window = np.zeros(sample_times.size, dtype=bool)
+    if not np.all(np.isfinite(tables.assist)):
+        problems.append("the extracted torques are not finite")
+    result["verdict"] = "ok" if not problems else "; ".join(problems)
+    if problems or not window.any():
+        result["assist"] = None
+        return result
+    names = robot.joint_names
+    result["assist"] = {
+        key: joint_statistics(tables, joint, names.index(joint), window)
+        for key, joint in key_joints(robot).items()
+    }
+    result["per_phase"] = {
+        phase: {
+            key: joint_statistics(
+                tables, joint, names.index(joint), (sample_times >= t0) & (sample_times <= t1)
+            )
+            for key, joint in key_joints(robot).items()
+        }
+        for phase, (t0, t1) in phases.items()
+        if np.any((sample_times >= t0) & (sample_times <= t1))
+    }
+    # Residual: step 2 does not replay step 1 exactly (servo tracking under other loads).
+    angle = [tables.sensor_columns.index(f"jointAngles_{n}_rad") for n in names]
+    difference = tables.without_device[window][:, angle] - tables.with_device[window][:, angle]
+    result["replay_difference_rms_deg"] = float(np.degrees(np.sqrt(np.mean(difference**2))))
+    result["all_joints_peak_assist_Nm"] = {
+        name: _signed_peak(tables.assist[window, 1 + i]) for i, name in enumerate(names)
+    }
+    return result

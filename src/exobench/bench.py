@@ -17,6 +17,8 @@ from threadpoolctl import threadpool_limits
 from exobench import __version__
 from exobench.devices import PneumaticLumbarConfig
 from exobench.devices.schedule import parse_schedule
+from exobench.evaluation.config import EvaluationConfig
+from exobench.evaluation.evaluate import run_evaluation
 from exobench.experiments.hold import HoldConfig, run_hold
 from exobench.experiments.lift_run import LiftRunConfig, run_lift
 from exobench.experiments.stand import StandConfig, run_stand
@@ -119,6 +121,16 @@ def vector_field_query_us(
     return results
 
 
+def demo_timing() -> dict[str, float]:
+    """Wall time [s] and real-time factor of `exobench demo` (all steps, report included)."""
+    with tempfile.TemporaryDirectory(prefix="exobench-bench-") as tmp:
+        summary = run_evaluation(EvaluationConfig(), Path(tmp) / "demo", show_progress=False)
+    return {
+        "demo_wall_s": float(summary["wall_time_s"]),
+        "demo_realtime_factor": float(summary["realtime_factor"]),
+    }
+
+
 def run_bench() -> dict[str, Any]:
     """All figures, with the machine they were measured on."""
     return {
@@ -137,4 +149,5 @@ def run_bench() -> dict[str, Any]:
         "hold_pneumatic_realtime_factor": hold_realtime_factor(),
         **control_step_us(),
         "vector_field_query_us": vector_field_query_us(),
+        **demo_timing(),
     }

@@ -1,0 +1,145 @@
+"""The evaluation end to end: the demo, the report in a browser, verdicts, atomicity."""
+
+import json
+import os
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from exobench.cli import main
+from exobench.evaluation import evaluate as evaluation
+from exobench.evaluation.config import ConditionConfig, EvaluationConfig
+from exobench.evaluation.evaluate import run_evaluation
+
+REQUIRE_BROWSER_ENV = "EXOBENCH_REQUIRE_BROWSER"
+ARTIFACTS_ENV = "EXOBENCH_ARTIFACT_DIR"
+KEYS = ("mean_Nm", "peak_Nm", "truth_rms_error_pct", "truth_peak_error_pct")
+
+
+def _short(**kwargs):
+    return EvaluationConfig(
+        duration_s=kwargs.pop("duration_s", 9.0),
+        conditions=kwargs.pop("conditions", (ConditionConfig(name="4kg", load_kg=4.0),)),
+        **kwargs,
+    )
+
+
+def _browser():
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        found = shutil.which(name)
+        if found:
+            return found
+    if os.environ.get(REQUIRE_BROWSER_ENV):
+        pytest.fail(f"{REQUIRE_BROWSER_ENV} is set but no Chromium is installed")
+    pytest.skip("no Chromium here (Debian package chromium)")
+
+
+@pytest.mark.slow
+def test_demo_gives_every_figure_for_both_loads(tmp_path):
+    out = tmp_path / "demo"
+    assert main(["demo", "--out", str(out), "--quiet"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["wall_time_s"] <= 300
+    for name in ("4kg", "6kg"):
+        condition = summary[name]
+        assert condition["verdict"] == "ok"
+        for joint in ("waist", "hip_left", "hip_right", "knee_left", "knee_right"):
+            for key in KEYS:
+                assert key in condition["assist"][joint]
+        waist = condition["assist"]["waist"]
+        assert waist["truth_rms_error_pct"] <= 5.0
+        # The device lifts the trunk: a negative (extension) assist at the waist.
+        assert waist["mean_Nm"] < -10.0 and waist["peak_Nm"] < -50.0
+    # More load, more assist (the thesis: 30/70 N·m at 4 kg, 40/85 N·m at 6 kg).
+    assert (
+        summary["6kg"]["assist"]["waist"]["peak_Nm"] < summary["4kg"]["assist"]["waist"]["peak_Nm"]
+    )
+    assert (out / "report.html").is_file() and any((out / "pi").glob("*.yaml"))
+
+
+@pytest.mark.slow
+def test_report_opens_in_a_browser_with_every_figure(tmp_path):
+    browser = _browser()
+    out = tmp_path / "evaluation"
+    run_evaluation(_short(), out, show_progress=False)
+    report = out / "report.html"
+    flags = [
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-quic",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        f"--user-data-dir={tmp_path / 'profile'}",
+        "--enable-logging=stderr",
+        "--v=0",
+        "--virtual-time-budget=5000",
+    ]
+    dom = subprocess.run(
+        [browser, *flags, "--dump-dom", report.as_uri()],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert dom.returncode == 0, dom.stderr[-2000:]
+    figures = re.search(r'data-figures="(\d+)"', dom.stdout)
+    loaded = re.search(r'data-figures-loaded="(\d+)"', dom.stdout)
+    assert figures and loaded, "the report's load script did not run"
+    assert int(figures.group(1)) >= 5
+    assert loaded.group(1) == figures.group(1)
+    console = [line for line in dom.stderr.splitlines() if ":CONSOLE" in line]
+    assert not [line for line in console if "rror" in line or "Uncaught" in line], console
+    shot = tmp_path / "report.png"
+    subprocess.run(
+        [browser, *flags, "--window-size=1200,2400", f"--screenshot={shot}", report.as_uri()],
+        capture_output=True,
+        timeout=120,
+        check=True,
+    )
+    assert shot.is_file() and shot.stat().st_size > 20000
+    if os.environ.get(ARTIFACTS_ENV):
+        target = Path(os.environ[ARTIFACTS_ENV])
+        target.mkdir(parents=True, exist_ok=True)
+        shutil.copy(shot, target / "report.png")
+
+
+@pytest.mark.slow
+def test_a_device_too_weak_to_lift_gets_a_verdict_not_numbers(tmp_path):
+    weak = (ConditionConfig(name="6kg", load_kg=6.0, target_pressure_MPa=0.2),)
+    summary = run_evaluation(
+        _short(conditions=weak, render=False), tmp_path / "e", show_progress=False
+    )
+    assert "did not lift" in summary["6kg"]["verdict"] and summary["6kg"]["assist"] is None
+    assert summary["verdict"] != "ok"
+    assert (tmp_path / "e" / "report.html").is_file()
+
+
+@pytest.mark.slow
+def test_same_config_same_numbers(tmp_path):
+    config = _short(duration_s=6.0, render=False)
+    first = run_evaluation(config, tmp_path / "a", show_progress=False)
+    second = run_evaluation(config, tmp_path / "b", show_progress=False)
+    for name in ("with_device.csv", "without_device.csv", "assist.csv"):
+        a = (tmp_path / "a" / "conditions" / "4kg" / name).read_bytes()
+        assert a == (tmp_path / "b" / "conditions" / "4kg" / name).read_bytes()
+    assert first["4kg"]["verdict"] == second["4kg"]["verdict"]
+
+
+def test_an_interrupted_evaluation_leaves_nothing(tmp_path, monkeypatch):
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(evaluation, "run_condition", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        run_evaluation(_short(), tmp_path / "e", show_progress=False)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_report_of_a_folder_that_is_not_an_evaluation(tmp_path, capsys):
+    assert main(["report", str(tmp_path)]) == 2
+    assert "not an evaluation run directory" in capsys.readouterr().err

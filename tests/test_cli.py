@@ -29,6 +29,10 @@ def test_version(capsys):
         ["sim"],
         ["sim", "stand"],
         ["sim", "hold"],
+        ["run"],
+        ["demo"],
+        ["evaluate"],
+        ["report"],
         ["bench"],
         ["config-schema"],
     ],
@@ -114,10 +118,11 @@ def test_existing_output_is_refused(tmp_path, capsys):
     assert "exists already" in _error_line(capsys)
 
 
-def test_config_schema_is_json(capsys):
-    assert main(["config-schema"]) == 0
+@pytest.mark.parametrize("experiment", ["stand", "hold", "run", "evaluate"])
+def test_config_schema_is_json(capsys, experiment):
+    assert main(["config-schema", experiment]) == 0
     schema = json.loads(capsys.readouterr().out)
-    assert "load_kg_per_wrist" in schema["properties"]
+    assert "duration_s" in schema["properties"]
 
 
 @pytest.mark.slow

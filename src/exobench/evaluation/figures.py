@@ -79,12 +79,12 @@ def assist_by_condition(
 
 
 def all_joints(path: Path, robot: RobotModel, tables: ConditionTables, title: str) -> None:
-    """Every leg and waist joint with and without the device (thesis Figs. 6.7–6.8)."""
+    """Every joint with and without the device (thesis Figs. 6.7–6.8), trunk and legs first."""
     plt = _pyplot()
     groups = robot.description.joint_groups
-    joints = [*groups.get("waist", ()), *groups.get("right_leg", ()), *groups.get("left_leg", ())]
-    joints = joints or list(robot.joint_names[:15])
-    cols = 5
+    first = [*groups.get("waist", ()), *groups.get("right_leg", ()), *groups.get("left_leg", ())]
+    joints = [*first, *(n for n in robot.joint_names if n not in first)]
+    cols = 6
     rows = int(np.ceil(len(joints) / cols))
     fig, axes = plt.subplots(rows, cols, figsize=(15, 2.3 * rows), sharex=True)
     t = tables.with_device[:, 0]

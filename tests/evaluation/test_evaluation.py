@@ -130,6 +130,22 @@ def test_same_config_same_numbers(tmp_path):
     assert first["4kg"]["verdict"] == second["4kg"]["verdict"]
 
 
+@pytest.mark.slow
+def test_passive_device_evaluated_with_played_motion(tmp_path):
+    from exobench.devices.config import PassiveElasticConfig
+
+    config = _short(
+        device=PassiveElasticConfig(),
+        step1="playback",
+        conditions=(ConditionConfig(name="noload", load_kg=0.0),),
+        render=False,
+    )
+    summary = run_evaluation(config, tmp_path / "e", show_progress=False)
+    waist = summary["noload"]["assist"]["waist"]
+    assert summary["noload"]["verdict"] == "ok"
+    assert waist["peak_Nm"] < -20.0 and waist["truth_rms_error_pct"] <= 5.0
+
+
 def test_an_interrupted_evaluation_leaves_nothing(tmp_path, monkeypatch):
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt

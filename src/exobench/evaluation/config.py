@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 from pydantic import Field
 
 from exobench.devices import DeviceConfig
@@ -47,6 +49,10 @@ class EvaluationConfig(StrictConfig):
         device: The device evaluated (its schedule is the operator's switch).
         conditions: The loads.
         controller: The tracker of step 1 (vector field by default).
+        step1: ``tracker``: the device moves the robot through the tracker (active devices);
+            ``playback``: the servos play the motion at its sampled timing while the device acts
+            (a passive device supports but does not drive the motion).
+        playback_start_s: When the playback starts [s].
         duration_s: Length of each step [s].
         motion: The built-in lift.
         robot: The robot.
@@ -59,6 +65,8 @@ class EvaluationConfig(StrictConfig):
         default_factory=_default_conditions, min_length=1
     )
     controller: ControllerConfig = VectorFieldControllerConfig()
+    step1: Literal["tracker", "playback"] = "tracker"
+    playback_start_s: float = Field(default=3.0, ge=0)
     duration_s: float = Field(default=20.0, gt=0, le=600)
     motion: LiftMotionConfig = LiftMotionConfig()
     robot: RobotConfig = RobotConfig()
@@ -72,9 +80,13 @@ class EvaluationConfig(StrictConfig):
             device = device.model_copy(
                 update={"target_pressure_MPa": condition.target_pressure_MPa}
             )
+        controller = self.controller
+        if self.step1 == "playback":
+            # The whole sequence is played; its path is the vector field's.
+            controller = VectorFieldControllerConfig()
         return LiftRunConfig(
             duration_s=self.duration_s,
-            controller=self.controller,
+            controller=controller,
             motion=self.motion,
             load_kg_per_wrist=condition.load_kg / 2.0,
             device=device,

@@ -18,10 +18,13 @@ import numpy as np
 
 from exobench.control.servo import TrajectoryPlaybackController
 from exobench.devices import build_device
+from exobench.devices.base import SimulatedDevice
 from exobench.evaluation.config import ConditionConfig, EvaluationConfig
 from exobench.experiments.control_loop import run_control_loop
 from exobench.experiments.lift_run import (
     CONTROLLER_COLUMNS,
+    LiftRecording,
+    LiftRunConfig,
     LiftSetup,
     render_strip,
     simulate_lift,
@@ -59,7 +62,10 @@ def run_condition(
     setup = LiftSetup(robot, run)
     device = build_device(robot, run.device) if run.device is not None else None
     label = f"{condition.name} step 1/2 (with device)"
-    record = simulate_lift(setup, run, [device] if device else [], show_progress, label)
+    if config.step1 == "playback":
+        record = play_motion(setup, run, device, config.playback_start_s, show_progress, label)
+    else:
+        record = simulate_lift(setup, run, [device] if device else [], show_progress, label)
     with_device = record.series
     columns = sensor_columns(robot)
 
@@ -125,6 +131,49 @@ def run_condition(
         facts["strip"] = shot.path.name if shot.path else None
         facts["strip_skipped"] = shot.reason or None
     return facts
+
+
+def play_motion(
+    setup: LiftSetup,
+    run: LiftRunConfig,
+    device: SimulatedDevice | None,
+    start_s: float,
+    show_progress: bool,
+    label: str,
+) -> LiftRecording:
+    """Step 1 for a device that does not drive the motion: the servos play it while it acts.
+
+    The path parameter is the normalized time of the motion; the observer runs alongside, as it
+    would with a tracker, so that its estimate can be compared with the truth.
+    """
+    robot = setup.robot
+    plant = MujocoPlant(build_scene(robot, run.sim, [device] if device else []), setup.start.q)
+    playback = TrajectoryPlaybackController(
+        setup.trajectory, robot.joint_names, setup.start.joint_positions
+    )
+    playback.reset(start_s)
+    postures: list[tuple[float, float, np.ndarray]] = []
+    duration = setup.trajectory.duration_s
+
+    def keep(k: int) -> None:
+        if k % 20 == 0:
+            t = plant.time_s
+            x = min(max((t - start_s) / duration, 0.0), 1.0)
+            postures.append((t, x, plant.data.qpos.copy()))
+
+    steps = round(run.duration_s / run.sim.control_period_s)
+    series, wall = run_control_loop(plant, playback, steps, label, show_progress, keep)
+    columns = sensor_columns(robot)
+    tau = series[:, columns.index(f"jointTorques_{setup.joint}_Nm")]
+    velocity = series[:, columns.index(f"jointVelocities_{setup.joint}_rad_s")]
+    x = np.clip((series[:, 0] - start_s) / duration, 0.0, 1.0)
+    observer = setup.observer
+    rows = [(series[0, 0], x[0], 0.0, observer.reset(x[0], tau[0], velocity[0]), 0.0)]
+    for k in range(1, series.shape[0] - 1):
+        estimate = observer.step(float(x[k]), float(tau[k]), float(velocity[k]))
+        rate = (x[k] - x[k - 1]) / run.sim.control_period_s
+        rows.append((series[k, 0], x[k], rate, estimate, setup.reference.scalar(float(x[k]))[0]))
+    return LiftRecording(plant, series, np.array(rows), postures, [], wall)
 
 
 def _fall(plant: MujocoPlant) -> str | None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from typing import Protocol
 
 import numpy as np
@@ -27,6 +28,7 @@ def run_control_loop(
     steps: int,
     label: str,
     show_progress: bool = True,
+    after_step: Callable[[int], None] | None = None,
 ) -> tuple[NDArray[np.float64], float]:
     """Run ``steps`` control periods and record every sensor reading.
 
@@ -36,6 +38,7 @@ def run_control_loop(
         steps: Number of control periods.
         label: Label of the progress bar.
         show_progress: Show the progress bar.
+        after_step: Called with the step index after each command (e.g. to keep postures).
 
     Returns:
         The readings (``steps + 1`` rows of `sensor_columns`, the last one after the last
@@ -44,10 +47,12 @@ def run_control_loop(
     rows = []
     start = time.perf_counter()
     with progress_bar(label, steps, enabled=show_progress) as advance:
-        for _ in range(steps):
+        for k in range(steps):
             sensors = robot.read()
             rows.append(sensor_row(sensors))
             robot.command(controller.step(sensors))
+            if after_step is not None:
+                after_step(k)
             advance()
     wall_s = time.perf_counter() - start
     rows.append(sensor_row(robot.read()))

@@ -11,7 +11,7 @@ from exobench.experiments.lift_run import (
     ControllerConfig,
     LiftRunConfig,
     VectorFieldControllerConfig,
-    _default_device,
+    default_lift_device,
 )
 from exobench.experiments.robot_config import RobotConfig
 from exobench.io.config_file import StrictConfig
@@ -60,7 +60,7 @@ class EvaluationConfig(StrictConfig):
         render: Render the robot wearing the device.
     """
 
-    device: DeviceConfig = Field(default_factory=_default_device)
+    device: DeviceConfig = Field(default_factory=default_lift_device)
     conditions: tuple[ConditionConfig, ...] = Field(
         default_factory=_default_conditions, min_length=1
     )

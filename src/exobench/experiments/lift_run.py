@@ -54,7 +54,8 @@ MOVING = 0.005
 """``x`` beyond this counts as having left the start [-]."""
 
 
-def _default_device() -> PneumaticLumbarConfig:
+def default_lift_device() -> PneumaticLumbarConfig:
+    """The pneumatic device switched on at 2 s and off at 12 s (the default scenario)."""
     events = (SwitchEvent(time_s=2.0, active=True), SwitchEvent(time_s=12.0, active=False))
     return PneumaticLumbarConfig(schedule=SwitchSchedule(events=events))
 
@@ -126,7 +127,7 @@ class LiftRunConfig(StrictConfig):
     reference: Literal["inverse-dynamics", "pendulum"] = "inverse-dynamics"
     observer: ObserverConfig = ObserverConfig()
     load_kg_per_wrist: float = Field(default=2.0, ge=0, le=20)
-    device: DeviceConfig | None = Field(default_factory=_default_device)
+    device: DeviceConfig | None = Field(default_factory=default_lift_device)
     robot: RobotConfig = RobotConfig()
     sim: SimConfig = SimConfig()
     render: bool = True

@@ -1,6 +1,6 @@
 import numpy as np
 
-from exobench.evaluation.metrics import find_phases
+from exobench.motion.phases import find_phases
 
 
 def test_phases_of_a_lift_hold_lower_sequence():

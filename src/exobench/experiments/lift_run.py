@@ -35,6 +35,7 @@ from exobench.io.timeseries import write_timeseries_csv
 from exobench.motion.lift import LiftMotionConfig, lift_trajectory
 from exobench.motion.path import JointPath
 from exobench.motion.path_table import PathTable
+from exobench.motion.phases import MOVING, find_phases
 from exobench.motion.reference import (
     inverse_dynamics_reference,
     joint_inertia_along_path,
@@ -50,8 +51,6 @@ from exobench.sim.scene import build_scene
 from exobench.sim.snapshot import SnapshotResult, render_snapshot, scene_xml
 
 CONTROLLER_COLUMNS = ("time_s", "x", "x_rate_per_s", "assist_estimate_Nm", "reference_Nm")
-MOVING = 0.005
-"""``x`` beyond this counts as having left the start [-]."""
 
 
 def default_lift_device() -> PneumaticLumbarConfig:
@@ -424,12 +423,11 @@ def lift_summary(
         "waist_torque_peak_without_device_Nm": peak_need,
     }
     moving = np.flatnonzero(x > MOVING)
-    top = np.flatnonzero(x >= setup.lift_end_x - MOVING)
-    if moving.size and top.size:
-        lift = slice(int(moving[0]), int(top[0]) + 1)
-        summary["lift_start_s"] = float(times[lift.start])
-        summary["lift_end_s"] = float(times[top[0]])
-        summary["waist_torque_max_during_lift_Nm"] = float(np.abs(waist[lift]).max())
+    lift = find_phases(times, x, setup.lift_end_x, None).get("lift")
+    if lift is not None:
+        summary["lift_start_s"], summary["lift_end_s"] = lift
+        rising = (times >= lift[0]) & (times <= lift[1])
+        summary["waist_torque_max_during_lift_Nm"] = float(np.abs(waist[rising]).max())
     else:
         summary["lift_start_s"] = None
         summary["lift_end_s"] = None

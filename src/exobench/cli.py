@@ -219,6 +219,40 @@ def _cmd_config_schema(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_human_synth(args: argparse.Namespace) -> int:
+    from exobench.human.synthetic import write_synthetic_session
+    from exobench.io.run_directory import run_directory
+
+    with run_directory(args.out, args.overwrite) as folder:
+        write_synthetic_session(folder, progress=None if args.quiet else _say)
+    print(f"session: {args.out / 'session.yaml'}")
+    return 0
+
+
+def _say(line: str) -> None:
+    print(f"  {line}", file=sys.stderr)
+
+
+def _cmd_human_analyze(args: argparse.Namespace) -> int:
+    from exobench.human.analysis import analyze_session
+    from exobench.human.outputs import write_analysis
+    from exobench.human.session import load_session
+    from exobench.io.run_directory import check_new_run_directory, run_directory
+
+    check_new_run_directory(args.out, args.overwrite)
+    session = load_session(args.session)
+    summary = analyze_session(session, args.session.parent, None if args.quiet else _say)
+    with run_directory(args.out, args.overwrite) as folder:
+        saved = write_analysis(folder, summary)
+    keys = ("gains", "gains_truth", "fit_r2", "own_torque_rms_error_pct", "assumption2_holds")
+    print(json.dumps({k: saved.get(k) for k in keys}))
+    for load, group in saved["per_load"].items():
+        print(f"{load}: ratio {group['ratio_mean']:.4f} ± {group['ratio_sd']:.4f}")
+    print(saved["assumption2_verdict"])
+    print(f"run directory: {args.out}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``exobench`` command."""
     parser = argparse.ArgumentParser(
@@ -324,6 +358,25 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
     evaluate.add_argument("--quiet", action="store_true", help="no progress bars")
     evaluate.set_defaults(handler=_cmd_evaluate)
+
+    human = commands.add_parser("human", help="Chapter 2: mocap and EMG of a person lifting")
+    human_commands = human.add_subparsers(dest="human_command", metavar="COMMAND")
+    human_commands.required = True
+    synth = human_commands.add_parser(
+        "synth", help="write a synthetic session (known truth): squat/stoop, 5/10 kg, ±device"
+    )
+    synth.add_argument("--out", type=Path, required=True, help="session folder to create")
+    synth.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
+    synth.add_argument("--quiet", action="store_true", help="no progress lines")
+    synth.set_defaults(handler=_cmd_human_synth)
+    analyze = human_commands.add_parser(
+        "analyze", help="lumbar moment, EMG gains and the user's own torque of a session"
+    )
+    analyze.add_argument("session", type=Path, help="the session's session.yaml")
+    analyze.add_argument("--out", type=Path, required=True, help="run directory to create")
+    analyze.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
+    analyze.add_argument("--quiet", action="store_true", help="no progress lines")
+    analyze.set_defaults(handler=_cmd_human_analyze)
 
     report = commands.add_parser("report", help="rebuild the HTML report of an evaluation")
     report.add_argument("folder", type=Path, help="the evaluation's run directory")

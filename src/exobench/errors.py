@@ -67,6 +67,30 @@ class RunDirectoryError(ExobenchError):
     """A run directory cannot be written (exists already, not writable, ...)."""
 
 
+class DataFileError(ExobenchError):
+    """A recording (C3D, TRC, OpenSim table, EMG CSV) is missing, truncated or garbled."""
+
+
+class ChannelNotFoundError(DataFileError):
+    """A marker, EMG channel or table column asked for is not in the recording."""
+
+
+class MarkerGapError(DataFileError):
+    """Markers have gaps (NaN) too long to fill by interpolation."""
+
+
+class SignalError(ExobenchError):
+    """A signal cannot be processed as asked (a sampling rate too low for the band, ...)."""
+
+
+class HumanModelError(ExobenchError):
+    """The human skeletal model cannot be built or fitted (missing markers, bad dimensions)."""
+
+
+class IdentificationError(ExobenchError):
+    """The EMG-to-torque gains cannot be identified (no no-device trial, degenerate data)."""
+
+
 def format_choices(names: list[str] | tuple[str, ...], limit: int = 12) -> str:
     """Format a list of valid names for an error message, shortened past ``limit`` entries.
 

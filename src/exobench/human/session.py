@@ -1,0 +1,75 @@
+"""A human session: the subject, the trials with and without the device, and their files."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+from pydantic import Field
+
+from exobench.human.emg_settings import EmgSettings
+from exobench.io.config_file import StrictConfig, load_config
+
+
+class SubjectConfig(StrictConfig):
+    """The person recorded."""
+
+    height_m: float = Field(gt=0.5, lt=2.5, description="stature [m]")
+    mass_kg: float = Field(gt=10, lt=300, description="body mass [kg]")
+    sex: Literal["male", "female"] = Field(description="which Dumas 2007 table to use")
+    scale_from_markers: bool = Field(
+        False, description="measure segment lengths on the first trial's markers"
+    )
+
+
+class WornDeviceConfig(StrictConfig):
+    """The device as inverse dynamics sees it: a point mass on the body (METHOD.md Ch. 2.2)."""
+
+    mass_kg: float = Field(ge=0, description="the device's mass [kg]")
+    segment: str = Field("torso", description="the segment carrying it")
+    offset_m: tuple[float, float, float] = Field(
+        (-0.15, 0.0, 0.25), description="its position in the segment's frame [m]"
+    )
+
+
+class EmgSessionConfig(StrictConfig):
+    """Which EMG channels are the erector spinae, and how to process them."""
+
+    channels: tuple[str, ...] = Field(min_length=1, description="EMG channel names")
+    settings: EmgSettings = Field(default_factory=EmgSettings)
+    rest: str | None = Field(None, description="EMG file of the subject at rest (noise floor)")
+    mvc: str | None = Field(None, description="EMG file of a maximal contraction")
+
+
+class TrialConfig(StrictConfig):
+    """One recorded lift."""
+
+    name: str
+    load_kg: float = Field(ge=0, description="mass of the load in the hands [kg]")
+    device: bool = Field(description="whether the device was worn and on")
+    markers: str | None = Field(None, description="TRC or C3D file of the markers")
+    kinematics: str | None = Field(
+        None, description="OpenSim .mot of the model's coordinates, instead of markers"
+    )
+    emg: str = Field(description="CSV (or C3D) file with the EMG channels")
+    force_plates: str | None = Field(None, description=".mot of the ground reaction")
+
+
+class HumanSessionConfig(StrictConfig):
+    """The whole session (`session.yaml`). Paths are relative to the file."""
+
+    subject: SubjectConfig
+    emg: EmgSessionConfig
+    device: WornDeviceConfig | None = None
+    trials: tuple[TrialConfig, ...] = Field(min_length=1)
+    truth: str | None = Field(None, description="JSON of the synthetic subject's truth")
+    marker_gap_max_s: float = Field(0.1, gt=0, description="longest marker gap to fill [s]")
+    kinematics_cutoff_hz: float = Field(6.0, gt=0, description="low-pass of joint angles [Hz]")
+    assumption2_threshold: float = Field(
+        0.15, gt=0, lt=1, description="ratio mean below which the user is judged relaxed"
+    )
+
+
+def load_session(path: Path) -> HumanSessionConfig:
+    """Read and validate `session.yaml` (raises `ConfigError` naming the bad key)."""
+    return load_config(HumanSessionConfig, path)

@@ -1,0 +1,89 @@
+"""EMG in CSV: a time column and one column per channel (units in the header or volts)."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+
+from exobench.errors import DataFileError
+from exobench.io.analog_data import AnalogData, unit_to_si
+
+_UNIT = re.compile(r"^(?P<name>.*?)\s*[\[(](?P<unit>[^\])]+)[\])]\s*$")
+
+
+def read_emg_csv(path: Path | str, time_column: str = "time") -> AnalogData:
+    """Read EMG channels from a CSV file.
+
+    The time column is found by name (case-insensitive); the rate is the inverse of the median
+    time step, and a time base whose steps vary by more than 5 % is an error (resample first).
+    A unit in brackets after a channel name (``"ES_right [mV]"``) is converted to SI; without
+    one, values are taken as volts.
+
+    Raises:
+        DataFileError: Missing file, no time column, garbled or cut rows, irregular sampling.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise DataFileError(f"EMG file {path} does not exist", hint="check the path")
+    lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
+    if len(lines) < 3:
+        raise DataFileError(f"{path} holds fewer than two samples", hint="the file is truncated")
+    header = [cell.strip() for cell in lines[0].split(",")]
+    lowered = [cell.lower() for cell in header]
+    if time_column.lower() not in lowered:
+        raise DataFileError(
+            f"{path} has no {time_column!r} column (columns: {', '.join(header)})",
+            hint="name the time column 'time' or pass its name",
+        )
+    time_index = lowered.index(time_column.lower())
+    rows = []
+    for number, line in enumerate(lines[1:], start=2):
+        if not line.strip():
+            continue
+        cells = line.split(",")
+        if len(cells) != len(header):
+            raise DataFileError(
+                f"{path}, line {number}: {len(cells)} of {len(header)} values",
+                hint="the file is truncated or garbled",
+            )
+        try:
+            rows.append([float(c) for c in cells])
+        except ValueError as exc:
+            raise DataFileError(
+                f"{path}, line {number}: {exc}", hint="the file is garbled"
+            ) from exc
+    table = np.asarray(rows)
+    times = table[:, time_index]
+    steps = np.diff(times)
+    step = float(np.median(steps))
+    if not step > 0 or np.max(np.abs(steps - step)) > 0.05 * step:
+        raise DataFileError(
+            f"{path}: the time column is not uniformly sampled (steps {steps.min():.3g} to "
+            f"{steps.max():.3g} s)",
+            hint="resample the EMG to a constant rate before reading it",
+        )
+    names, units, factors = [], [], []
+    for column, cell in enumerate(header):
+        if column == time_index:
+            continue
+        match = _UNIT.match(cell)
+        name, unit = (match["name"], match["unit"]) if match else (cell, "V")
+        factor, si_unit = unit_to_si(unit)
+        names.append(name)
+        units.append(si_unit)
+        factors.append(factor)
+    channels = [c for c in range(len(header)) if c != time_index]
+    values = table[:, channels] * np.asarray(factors)[None, :]
+    return AnalogData(tuple(names), values, 1.0 / step, tuple(units), float(times[0]))
+
+
+def write_emg_csv(path: Path | str, emg: AnalogData) -> None:
+    """Write EMG channels with a time column, units in the header (``"name [V]"``)."""
+    header = [
+        "time",
+        *(f"{name} [{unit}]" for name, unit in zip(emg.names, emg.units, strict=True)),
+    ]
+    table = np.column_stack([emg.times_s, emg.values])
+    np.savetxt(path, table, delimiter=",", header=",".join(header), comments="", fmt="%.9g")

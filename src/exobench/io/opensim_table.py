@@ -1,0 +1,178 @@
+"""OpenSim storage tables (`.mot` motions, `.sto` results), tab- or comma-separated."""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from exobench.errors import ChannelNotFoundError, DataFileError, format_choices
+from exobench.io.warnings import DataFileWarning
+
+# Coordinate names OpenSim uses for translations; everything else in a motion in degrees is an
+# angle. OpenSim decides from the model; without the model this suffix rule is the convention
+# of its bundled models (pelvis_tx, thorax_ty, box_transX, ...).
+_TRANSLATION_SUFFIXES = ("_tx", "_ty", "_tz", "transx", "transy", "transz")
+
+
+@dataclass(frozen=True)
+class OpenSimTable:
+    """A table of named columns against time.
+
+    Attributes:
+        name: The table's name (first header line).
+        columns: Column names, time excluded.
+        times_s: (samples,) time [s].
+        values: (samples x columns) values in SI units (angles in radians).
+        header: The header's key=value lines.
+    """
+
+    name: str
+    columns: tuple[str, ...]
+    times_s: NDArray[np.float64]
+    values: NDArray[np.float64]
+    header: dict[str, str]
+
+    def column(self, name: str) -> NDArray[np.float64]:
+        """One column.
+
+        Raises:
+            ChannelNotFoundError: No such column (the message lists those there are).
+        """
+        try:
+            return self.values[:, self.columns.index(name)]
+        except ValueError:
+            raise ChannelNotFoundError(
+                f"column {name!r} is not in table {self.name!r}",
+                hint=f"columns present: {format_choices(list(self.columns), limit=40)}",
+            ) from None
+
+    @property
+    def rate_hz(self) -> float:
+        """Sampling rate from the median time step [Hz]."""
+        return float(1.0 / np.median(np.diff(self.times_s)))
+
+
+def is_translation(column: str) -> bool:
+    """Whether an OpenSim coordinate name is a translation (by its suffix)."""
+    lowered = column.lower()
+    return lowered.endswith(_TRANSLATION_SUFFIXES) or lowered.endswith("_force")
+
+
+def _split(line: str) -> list[str]:
+    line = line.rstrip("\r\n")
+    cells = line.split("\t") if "\t" in line else line.split(",")
+    while cells and not cells[-1].strip():
+        cells.pop()
+    return [cell.strip() for cell in cells]
+
+
+def read_opensim_table(path: Path | str) -> OpenSimTable:
+    """Read an OpenSim `.mot` or `.sto` file.
+
+    Angles in a table whose header says ``inDegrees=yes`` are converted to radians (columns
+    that are translations, by their names, are left in metres). A file with fewer rows than its
+    ``nRows`` declares reads with a `DataFileWarning`; a row cut short is an error.
+
+    Raises:
+        DataFileError: Missing file, no ``endheader``, a garbled or cut row.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise DataFileError(f"OpenSim table {path} does not exist", hint="check the path")
+    lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
+    try:
+        end = next(
+            i for i, line in enumerate(lines) if line.strip().lower().startswith("endheader")
+        )
+    except StopIteration:
+        raise DataFileError(
+            f"{path} has no 'endheader' line", hint="not an OpenSim table, or its header is cut"
+        ) from None
+    header_cells = [_split(line) for line in lines[:end]]
+    name = header_cells[0][0] if header_cells and header_cells[0] else path.stem
+    header: dict[str, str] = {}
+    for cells in header_cells:
+        if cells and "=" in cells[0]:
+            key, _, value = cells[0].partition("=")
+            header[key.strip()] = value.strip()
+    columns = _split(lines[end + 1]) if end + 1 < len(lines) else []
+    if not columns or columns[0].lower() != "time":
+        raise DataFileError(
+            f"{path}: the line after endheader must name the columns, starting with 'time'",
+            hint="the file is garbled",
+        )
+    rows = []
+    for number, line in enumerate(lines[end + 2 :], start=end + 3):
+        cells = _split(line)
+        if not cells:
+            continue
+        if len(cells) != len(columns):
+            where = "the last row is cut" if number == len(lines) else "a row is incomplete"
+            raise DataFileError(
+                f"{path}, line {number}: {len(cells)} of {len(columns)} values ({where})",
+                hint="the file is truncated or garbled",
+            )
+        try:
+            rows.append([float(c) for c in cells])
+        except ValueError as exc:
+            raise DataFileError(
+                f"{path}, line {number}: {exc}", hint="the file is garbled"
+            ) from exc
+    if not rows:
+        raise DataFileError(f"{path} holds no rows", hint="the file is truncated")
+    table = np.asarray(rows)
+    declared = header.get("nRows")
+    if declared is not None and declared.isdigit() and int(declared) != len(rows):
+        warnings.warn(
+            f"{path.name}: header declares {declared} rows, the file holds {len(rows)}",
+            DataFileWarning,
+            stacklevel=2,
+        )
+    values = table[:, 1:]
+    names = tuple(columns[1:])
+    if header.get("inDegrees", "no").lower() == "yes":
+        angular = np.array([not is_translation(c) for c in names])
+        values = values.copy()
+        values[:, angular] = np.deg2rad(values[:, angular])
+    return OpenSimTable(name, names, table[:, 0], values, header)
+
+
+def write_opensim_table(
+    path: Path | str,
+    name: str,
+    columns: list[str] | tuple[str, ...],
+    times_s: NDArray[np.float64],
+    values: NDArray[np.float64],
+    in_degrees: bool = False,
+) -> None:
+    """Write a tab-separated OpenSim table (version 1 header).
+
+    Args:
+        path: The `.mot` or `.sto` file.
+        name: The table's name.
+        columns: Column names, time excluded.
+        times_s: (samples,) time [s].
+        values: (samples x columns) values in SI units; with `in_degrees` the angular columns
+            are written in degrees (as OpenSim's IK writes motions).
+        in_degrees: Write angles in degrees.
+    """
+    values = np.array(values, dtype=float)
+    if in_degrees:
+        angular = np.array([not is_translation(c) for c in columns])
+        values[:, angular] = np.rad2deg(values[:, angular])
+    lines = [
+        name,
+        "version=1",
+        f"nRows={len(times_s)}",
+        f"nColumns={len(columns) + 1}",
+        f"inDegrees={'yes' if in_degrees else 'no'}",
+        "endheader",
+        "time\t" + "\t".join(columns),
+    ]
+    for time, row in zip(times_s, values, strict=True):
+        lines.append(f"{time:.6f}\t" + "\t".join(f"{v:.9g}" for v in row))
+    Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")

@@ -1,0 +1,85 @@
+"""`exobench human synth` and `exobench human analyze`, and their errors on bad input."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+import yaml
+
+from exobench.cli import main
+
+
+@pytest.fixture(scope="module")
+def session(tmp_path_factory) -> Path:
+    root = tmp_path_factory.mktemp("cli") / "S"
+    assert main(["human", "synth", "--out", str(root), "--quiet"]) == 0
+    return root
+
+
+def test_analyze_writes_summary_and_plots(session: Path, tmp_path: Path) -> None:
+    out = tmp_path / "D"
+    assert (
+        main(["human", "analyze", str(session / "session.yaml"), "--out", str(out), "--quiet"]) == 0
+    )
+    summary = json.loads((out / "summary.json").read_text())
+    for key in (
+        "gains",
+        "gains_truth",
+        "fit_r2",
+        "own_torque_rms_error_pct",
+        "assumption2_holds",
+        "assumption2_threshold",
+    ):
+        assert key in summary
+    for group in summary["per_load"].values():
+        assert {"ratio_mean", "ratio_sd"} <= set(group)
+    assert (out / "ratio_table.csv").read_text().startswith("load_kg,ratio_mean")
+    assert len(list((out / "figures").glob("*.png"))) == 8
+
+
+def _edited(session: Path, tmp_path: Path, edit) -> Path:
+    data = yaml.safe_load((session / "session.yaml").read_text())
+    edit(data)
+    for item in session.iterdir():
+        target = tmp_path / item.name
+        if not target.exists():
+            target.symlink_to(item)
+    path = tmp_path / "edited.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def test_missing_load_mass(session: Path, tmp_path: Path, capsys) -> None:
+    path = _edited(session, tmp_path, lambda d: d["trials"][0].pop("load_kg"))
+    out = tmp_path / "D"
+    assert main(["human", "analyze", str(path), "--out", str(out), "--quiet"]) == 2
+    assert "load_kg" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_missing_emg_channel_lists_present(session: Path, tmp_path: Path, capsys) -> None:
+    path = _edited(session, tmp_path, lambda d: d["emg"].update(channels=["ES_right", "MF_left"]))
+    out = tmp_path / "D"
+    assert main(["human", "analyze", str(path), "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "MF_left" in err and "ES_left" in err and err.count("\n") == 1
+    assert not out.exists()
+
+
+def test_garbled_markers(session: Path, tmp_path: Path, capsys) -> None:
+    bad = tmp_path / "bad.trc"
+    bad.write_text("garbage\n" * 10)
+    path = _edited(session, tmp_path, lambda d: d["trials"][0].update(markers="bad.trc"))
+    assert main(["human", "analyze", str(path), "--out", str(tmp_path / "D"), "--quiet"]) == 2
+    assert "not a TRC" in capsys.readouterr().err
+
+
+def test_c3d_with_gaps_as_emg_source_reports_channels(
+    data_dir: Path, session: Path, tmp_path: Path, capsys
+) -> None:
+    gappy = data_dir / "kineticstoolkit/kinematics_tennis_serve_nan.c3d"
+    path = _edited(session, tmp_path, lambda d: d["trials"][0].update(emg=str(gappy)))
+    assert main(["human", "analyze", str(path), "--out", str(tmp_path / "D"), "--quiet"]) == 2
+    assert "ES_right" in capsys.readouterr().err

@@ -19,7 +19,13 @@ from numpy.typing import NDArray
 
 from exobench.errors import DataFileError, IdentificationError
 from exobench.human.anthropometry import dimensions_from_height
-from exobench.human.body import LUMBAR_FLEXION, HumanModel, HumanPointMass, build_human_model
+from exobench.human.body import (
+    LUMBAR_FLEXION,
+    HumanModel,
+    HumanPointMass,
+    build_human_model,
+    with_load_and_device,
+)
 from exobench.human.dynamics import GroundWrench, lumbar_moment_bottom_up, lumbar_moment_top_down
 from exobench.human.emg import EmgEnvelope, envelope_at, process_emg, remove_noise_floor
 from exobench.human.inverse_kinematics import solve_ik
@@ -96,18 +102,13 @@ def _ground(path: Path, times_s: NDArray[np.float64]) -> GroundWrench:
 
 
 def _loaded_model(human: HumanModel, trial: TrialConfig, session: HumanSessionConfig) -> HumanModel:
-    hand = human.dimensions.hand_m
-    masses = [
-        HumanPointMass("load_r", "hand_r", trial.load_kg / 2, (0.0, 0.0, -hand)),
-        HumanPointMass("load_l", "hand_l", trial.load_kg / 2, (0.0, 0.0, -hand)),
-    ]
-    if trial.device and session.device is not None:
-        masses.append(
-            HumanPointMass(
-                "device", session.device.segment, session.device.mass_kg, session.device.offset_m
-            )
-        )
-    return human.with_point_masses(masses)
+    worn = session.device
+    device = (
+        HumanPointMass("device", worn.segment, worn.mass_kg, worn.offset_m)
+        if trial.device and worn is not None
+        else None
+    )
+    return with_load_and_device(human, trial.load_kg, device)
 
 
 def _kinematics(
@@ -239,12 +240,14 @@ def analyze_session(
     )
     truth = json.loads((root / session.truth).read_text()) if session.truth else None
 
+    own_by_trial: dict[str, NDArray[np.float64]] = {}
     per_trial: dict[str, Any] = {}
     per_load: dict[str, dict[str, Any]] = {}
     own_errors = []
     for trial in session.trials:
         result = trials[trial.name]
         own = own_torque(fit.gains_Nm, result.activities)
+        own_by_trial[trial.name] = own
         entry: dict[str, Any] = {
             "load_kg": trial.load_kg,
             "device": trial.device,
@@ -328,7 +331,5 @@ def analyze_session(
             for c, g, t in zip(channels, fit.gains_Nm, gains_truth, strict=True)
         }
         summary["own_torque_rms_error_pct"] = max(own_errors) if own_errors else None
-    summary["_trials"] = {
-        name: (trials[name], own_torque(fit.gains_Nm, trials[name].activities)) for name in trials
-    }
+    summary["_trials"] = {name: (trials[name], own_by_trial[name]) for name in trials}
     return summary

@@ -27,6 +27,7 @@ X = np.array([1.0, 0.0, 0.0])
 Y = np.array([0.0, 1.0, 0.0])
 Z = np.array([0.0, 0.0, 1.0])
 
+GRAVITY_MPS2 = 9.81
 LUMBAR_FLEXION = "lumbar_flexion"
 L5S1_FRAME = "L5S1"
 
@@ -139,6 +140,22 @@ class HumanModel:
         )
 
 
+def with_load_and_device(
+    human: HumanModel,
+    load_kg: float,
+    device: HumanPointMass | None = None,
+) -> HumanModel:
+    """The model holding `load_kg` in its hands (half at each grip) and wearing `device`."""
+    hand = human.dimensions.hand_m
+    masses = [
+        HumanPointMass("load_r", "hand_r", load_kg / 2, (0.0, 0.0, -hand)),
+        HumanPointMass("load_l", "hand_l", load_kg / 2, (0.0, 0.0, -hand)),
+    ]
+    if device is not None:
+        masses.append(device)
+    return human.with_point_masses(masses)
+
+
 def _revolute(axis: NDArray[np.float64]) -> pin.JointModel:
     return pin.JointModelRevoluteUnaligned(np.asarray(axis, dtype=float))
 
@@ -172,6 +189,7 @@ def build_human_model(
         )
     model = pin.Model()
     model.name = "human"
+    model.gravity = pin.Motion(np.array([0.0, 0.0, -GRAVITY_MPS2]), np.zeros(3))
     segments: dict[str, int] = {}
     limits: list[tuple[int, float, float]] = []
 

@@ -23,8 +23,6 @@ from numpy.typing import NDArray
 from exobench.human.body import LUMBAR_FLEXION, HumanModel
 from exobench.human.kinematics_filter import JointKinematics
 
-GRAVITY_MPS2 = 9.81
-
 
 @dataclass(frozen=True)
 class GroundWrench:
@@ -49,15 +47,10 @@ class GroundWrench:
         return GroundWrench(force_N, np.cross(cop, force_N) + np.nan_to_num(free_moment_Nm))
 
 
-def _model_with_gravity(human: HumanModel) -> tuple[pin.Model, pin.Data]:
-    model = human.model
-    model.gravity = pin.Motion(np.array([0.0, 0.0, -GRAVITY_MPS2]), np.zeros(3))
-    return model, model.createData()
-
-
 def lumbar_moment_top_down(human: HumanModel, kinematics: JointKinematics) -> NDArray[np.float64]:
     """(frames,) L5/S1 extension moment from the motion of the body above it [N·m]."""
-    model, data = _model_with_gravity(human)
+    model = human.model
+    data = model.createData()
     index = human.coordinate_index(LUMBAR_FLEXION)
     moments = np.empty(len(kinematics.times_s))
     for frame, (q, v, a) in enumerate(zip(kinematics.q, kinematics.v, kinematics.a, strict=True)):
@@ -71,7 +64,8 @@ def root_wrench_world(human: HumanModel, kinematics: JointKinematics) -> GroundW
     This is what the ground must supply when nothing else touches the body (it is what force
     plates under both feet measure). The synthetic subject uses it to make its plate data.
     """
-    model, data = _model_with_gravity(human)
+    model = human.model
+    data = model.createData()
     root = human.segments["pelvis"]
     forces, moments = [], []
     for q, v, a in zip(kinematics.q, kinematics.v, kinematics.a, strict=True):
@@ -86,7 +80,8 @@ def lumbar_moment_bottom_up(
     human: HumanModel, kinematics: JointKinematics, ground: GroundWrench
 ) -> NDArray[np.float64]:
     """(frames,) L5/S1 extension moment from the ground reaction and the legs' motion [N·m]."""
-    model, data = _model_with_gravity(human)
+    model = human.model
+    data = model.createData()
     root = human.segments["pelvis"]
     lumbar_joint = human.model.getJointId(LUMBAR_FLEXION)
     axis = np.array([0.0, 1.0, 0.0])  # the lumbar flexion axis, as build_human_model sets it

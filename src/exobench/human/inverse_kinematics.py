@@ -131,21 +131,21 @@ def solve_frame(
     damping = 1e-6
     low, high = model.lowerPositionLimit, model.upperPositionLimit
 
-    def cost(config: NDArray[np.float64]) -> float:
+    def evaluate(config: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
         residual = w * (fit.positions(config).reshape(-1) - target)
-        return float(residual @ residual + regularization * np.sum((config - q0) ** 2))
+        cost = float(residual @ residual + regularization * np.sum((config - q0) ** 2))
+        return cost, residual
 
-    current = cost(q)
+    current, residual = evaluate(q)
     for _ in range(iterations):
-        residual = w * (fit.positions(q).reshape(-1) - target)
         jac = w[:, None] * fit.jacobian(q)
         hessian = jac.T @ jac + (regularization + damping) * np.eye(model.nv)
         gradient = jac.T @ residual + regularization * (q - q0)
         step = -np.linalg.solve(hessian, gradient)
         candidate = np.clip(q + step, low, high)
-        trial = cost(candidate)
+        trial, trial_residual = evaluate(candidate)
         if trial <= current:
-            q, current = candidate, trial
+            q, current, residual = candidate, trial, trial_residual
             damping = max(damping * 0.3, 1e-9)
             if np.max(np.abs(step)) < tolerance:
                 break

@@ -31,10 +31,16 @@ from numpy.typing import NDArray
 from scipy.signal import sosfreqz
 
 from exobench.human.anthropometry import dimensions_from_height
-from exobench.human.body import HumanModel, HumanPointMass, build_human_model
+from exobench.human.body import (
+    HumanModel,
+    HumanPointMass,
+    build_human_model,
+    with_load_and_device,
+)
 from exobench.human.dynamics import lumbar_moment_top_down, root_wrench_world
 from exobench.human.emg import filter_sos
 from exobench.human.emg_settings import EmgSettings
+from exobench.human.inverse_kinematics import MarkerFit
 from exobench.human.kinematics_filter import smooth_and_differentiate
 from exobench.io.analog_data import AnalogData
 from exobench.io.emg_csv import write_emg_csv
@@ -165,16 +171,6 @@ def filtered_noise_rms(
     return float(np.sqrt(np.mean(np.abs(response) ** 4)))
 
 
-def _trial_models(human: HumanModel, load_kg: float, device: bool) -> HumanModel:
-    masses = [
-        HumanPointMass("load_r", "hand_r", load_kg / 2, (0.0, 0.0, -human.dimensions.hand_m)),
-        HumanPointMass("load_l", "hand_l", load_kg / 2, (0.0, 0.0, -human.dimensions.hand_m)),
-    ]
-    if device:
-        masses.append(HumanPointMass("device", "torso", DEVICE_MASS_KG, DEVICE_OFFSET_M))
-    return human.with_point_masses(masses)
-
-
 def write_synthetic_session(
     out: Path,
     config: SyntheticSubjectConfig | None = None,
@@ -225,7 +221,8 @@ def write_synthetic_session(
                 bend = bend_profile(frame_times, config.duration_s)
                 q = lift_configuration(human, style, bend)
                 kinematics = smooth_and_differentiate(frame_times, q, cutoff_hz=None)
-                model = _trial_models(human, load, device)
+                worn = HumanPointMass("device", "torso", DEVICE_MASS_KG, DEVICE_OFFSET_M)
+                model = with_load_and_device(human, load, worn if device else None)
                 tau_dyn = lumbar_moment_top_down(model, kinematics)
                 if device:
                     on = minimum_jerk((bend - 0.2) / 0.3)
@@ -246,7 +243,8 @@ def write_synthetic_session(
                 )
                 emg = AnalogData(EMG_CHANNELS, raw_emg(activity), config.emg_rate_hz, ("V", "V"))
                 write_emg_csv(out / f"{name}_emg.csv", emg)
-                positions = _marker_positions(human, q)
+                fit = MarkerFit(human, human.markers)
+                positions = np.array([fit.positions(config) for config in q])
                 positions += rng.normal(scale=config.marker_noise_m, size=positions.shape)
                 _add_gaps(rng, positions, config.marker_rate_hz)
                 write_trc(
@@ -309,18 +307,6 @@ def write_synthetic_session(
     path = out / "session.yaml"
     path.write_text(yaml.safe_dump(session, sort_keys=False), encoding="utf-8")
     return path
-
-
-def _marker_positions(human: HumanModel, q: NDArray[np.float64]) -> NDArray[np.float64]:
-    import pinocchio as pin
-
-    data = human.model.createData()
-    ids = [human.frame_id(n) for n in human.markers]
-    positions = np.empty((q.shape[0], len(ids), 3))
-    for frame, config in enumerate(q):
-        pin.framesForwardKinematics(human.model, data, config)
-        positions[frame] = [data.oMf[i].translation for i in ids]
-    return positions
 
 
 def _add_gaps(rng: np.random.Generator, positions: NDArray[np.float64], rate_hz: float) -> None:

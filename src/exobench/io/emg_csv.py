@@ -9,6 +9,7 @@ import numpy as np
 
 from exobench.errors import DataFileError
 from exobench.io.analog_data import AnalogData, unit_to_si
+from exobench.io.text_rows import numeric_row
 
 _UNIT = re.compile(r"^(?P<name>.*?)\s*[\[(](?P<unit>[^\])]+)[\])]\s*$")
 
@@ -42,18 +43,7 @@ def read_emg_csv(path: Path | str, time_column: str = "time") -> AnalogData:
     for number, line in enumerate(lines[1:], start=2):
         if not line.strip():
             continue
-        cells = line.split(",")
-        if len(cells) != len(header):
-            raise DataFileError(
-                f"{path}, line {number}: {len(cells)} of {len(header)} values",
-                hint="the file is truncated or garbled",
-            )
-        try:
-            rows.append([float(c) for c in cells])
-        except ValueError as exc:
-            raise DataFileError(
-                f"{path}, line {number}: {exc}", hint="the file is garbled"
-            ) from exc
+        rows.append(numeric_row(path, number, line.split(","), len(header), len(lines)))
     table = np.asarray(rows)
     times = table[:, time_index]
     steps = np.diff(times)

@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from exobench.errors import ChannelNotFoundError, DataFileError, format_choices
+from exobench.io.text_rows import numeric_row
 from exobench.io.warnings import DataFileWarning
 
 # Coordinate names OpenSim uses for translations; everything else in a motion in degrees is an
@@ -110,18 +111,7 @@ def read_opensim_table(path: Path | str) -> OpenSimTable:
         cells = _split(line)
         if not cells:
             continue
-        if len(cells) != len(columns):
-            where = "the last row is cut" if number == len(lines) else "a row is incomplete"
-            raise DataFileError(
-                f"{path}, line {number}: {len(cells)} of {len(columns)} values ({where})",
-                hint="the file is truncated or garbled",
-            )
-        try:
-            rows.append([float(c) for c in cells])
-        except ValueError as exc:
-            raise DataFileError(
-                f"{path}, line {number}: {exc}", hint="the file is garbled"
-            ) from exc
+        rows.append(numeric_row(path, number, cells, len(columns), len(lines)))
     if not rows:
         raise DataFileError(f"{path} holds no rows", hint="the file is truncated")
     table = np.asarray(rows)

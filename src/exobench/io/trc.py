@@ -10,6 +10,7 @@ import numpy as np
 from exobench.errors import DataFileError
 from exobench.io.analog_data import unit_to_si
 from exobench.io.marker_data import MarkerData
+from exobench.io.text_rows import numeric_row
 from exobench.io.warnings import DataFileWarning
 
 
@@ -61,18 +62,11 @@ def read_trc(path: Path | str) -> MarkerData:
         cells = _split(line)
         if not any(cell.strip() for cell in cells):
             continue
-        if len(cells) < expected:
-            where = "the last row is cut" if number == len(lines) else "a row is incomplete"
-            raise DataFileError(
-                f"{path}, line {number}: {len(cells)} of {expected} values ({where})",
-                hint="the file is truncated or garbled; export it again",
+        rows.append(
+            numeric_row(
+                path, number, cells, expected, len(lines), allow_extra=True, empty_as_nan=True
             )
-        try:
-            rows.append([float(c) if c.strip() else np.nan for c in cells[1:expected]])
-        except ValueError as exc:
-            raise DataFileError(
-                f"{path}, line {number}: {exc}", hint="the file is garbled; export it again"
-            ) from exc
+        )
     if not rows:
         raise DataFileError(f"{path} holds no frames", hint="the file is truncated")
     table = np.asarray(rows)
@@ -82,8 +76,9 @@ def read_trc(path: Path | str) -> MarkerData:
             DataFileWarning,
             stacklevel=2,
         )
-    positions = table[:, 1:].reshape(len(rows), n_markers, 3) * scale
-    first_time = float(table[0, 0]) if np.isfinite(table[0, 0]) else 0.0
+    # Columns: frame number, time, then x, y, z of each marker.
+    positions = table[:, 2:].reshape(len(rows), n_markers, 3) * scale
+    first_time = float(table[0, 1]) if np.isfinite(table[0, 1]) else 0.0
     return MarkerData(tuple(names), positions, rate, first_time, declared)
 
 

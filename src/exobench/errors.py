@@ -91,6 +91,14 @@ class IdentificationError(ExobenchError):
     """The EMG-to-torque gains cannot be identified (no no-device trial, degenerate data)."""
 
 
+class OptionalDependencyError(ExobenchError):
+    """An optional part is asked for but its extra is not installed (OpenSim, ...)."""
+
+
+class OpenSimError(ExobenchError):
+    """An OpenSim tool (IK, ID) failed or wrote no result."""
+
+
 def format_choices(names: list[str] | tuple[str, ...], limit: int = 12) -> str:
     """Format a list of valid names for an error message, shortened past ``limit`` entries.
 

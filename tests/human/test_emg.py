@@ -71,7 +71,30 @@ def test_envelope_of_known_amplitude() -> None:
     noise = band_limited_noise(rng, 40000, 2000.0, (60.0, 250.0)) * 2e-4
     hum = 1e-4 * np.sin(2 * np.pi * 50.0 * np.arange(40000) / 2000.0)
     emg = AnalogData(("m",), (noise + hum)[:, None], 2000.0, ("V",))
-    envelope = process_emg(emg, ["m"], EmgSettings(notch_hz=50.0)).values_V[2000:-2000, 0]
-    passed = filtered_noise_rms(EmgSettings(notch_hz=50.0), 2000.0, (60.0, 250.0))
+    envelope = process_emg(emg, ["m"], EmgSettings(powerline_hz=50.0)).values_V[2000:-2000, 0]
+    passed = filtered_noise_rms(EmgSettings(powerline_hz=50.0), 2000.0, (60.0, 250.0))
     assert 0.9 < passed < 1.0
     assert envelope.mean() == pytest.approx(np.sqrt(2 / np.pi) * 2e-4 * passed, rel=0.01)
+
+
+def test_powerline_fit_removes_drifting_hum_to_the_ends() -> None:
+    # A 50.03 Hz hum whose amplitude drifts by a third along 6 s, on broadband noise: the fitted
+    # hum leaves the band-passed noise as it was, ends included; a notch leaves hum at the ends.
+    from exobench.human.emg import filter_emg
+    from exobench.human.synthetic import band_limited_noise
+
+    rate = 2000.0
+    times = np.arange(12000) / rate
+    noise = band_limited_noise(np.random.default_rng(5), times.size, rate, (30.0, 350.0)) * 2e-5
+    hum = 1e-4 * (1 + times / 18.0) * np.sin(2 * np.pi * 50.03 * times + 0.7)
+    hum += 1e-5 * np.sin(2 * np.pi * 150.09 * times)
+    clean = filter_emg(noise, rate, EmgSettings())
+    fitted = filter_emg(noise + hum, rate, EmgSettings(powerline_hz=50.0))
+    notched = filter_emg(
+        noise + hum, rate, EmgSettings(powerline_hz=50.0, powerline_removal="notch")
+    )
+    ends = np.r_[0:600, -600:0]
+    left_fit = np.sqrt(np.mean((fitted - clean)[ends] ** 2))
+    left_notch = np.sqrt(np.mean((notched - clean)[ends] ** 2))
+    assert left_fit < 0.04 * 1e-4  # the noise's own projection on the fitted sinusoids: ~2 %
+    assert left_notch > 4 * left_fit, left_notch

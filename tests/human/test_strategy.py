@@ -40,14 +40,20 @@ def test_ratio_matches_truth(analyzed) -> None:
 
 
 def test_own_torque_close_to_truth(analyzed) -> None:
+    # The measure: RMS error of the user's own torque with the device, as a percentage
+    # of the true own torque's peak, in every device trial (the summary keeps the worst).
     root, summary = analyzed
     truth = json.loads((root / "truth.json").read_text())
+    errors = [e["own_torque_rms_error_pct"] for e in summary["trials"].values() if e["device"]]
+    assert len(errors) == 4
+    assert max(errors) < 5.0
+    assert summary["own_torque_rms_error_pct"] == max(errors)
     for name, entry in summary["trials"].items():
         if entry["device"]:
             peak_dyn = max(truth["trials"][name]["tau_dyn_Nm"])
             peak_own = max(truth["trials"][name]["tau_own_Nm"])
-            # In N·m: the error relative to τ_dyn's peak stays within 2 %.
-            assert entry["own_torque_rms_error_pct"] * peak_own / peak_dyn < 2.0
+            # In N·m: within 1 % of τ_dyn's peak.
+            assert entry["own_torque_rms_error_pct"] * peak_own / peak_dyn < 1.0
 
 
 def test_bottom_up_agrees(analyzed) -> None:

@@ -9,6 +9,7 @@ own torque with the device, the ratio statistics per load and the verdict on Ass
 from __future__ import annotations
 
 import json
+import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,6 +32,8 @@ from exobench.human.emg import EmgEnvelope, envelope_at, process_emg, remove_noi
 from exobench.human.inverse_kinematics import solve_ik
 from exobench.human.kinematics_filter import JointKinematics, smooth_and_differentiate
 from exobench.human.marker_dimensions import dimensions_from_markers
+from exobench.human.opensim_backend import opensim_trial
+from exobench.human.opensim_model import import_opensim
 from exobench.human.session import HumanSessionConfig, TrialConfig
 from exobench.human.strategy import (
     identify_gains,
@@ -111,6 +114,22 @@ def _loaded_model(human: HumanModel, trial: TrialConfig, session: HumanSessionCo
     return with_load_and_device(human, trial.load_kg, device)
 
 
+def _filled_markers(
+    trial: TrialConfig, root: Path, session: HumanSessionConfig, names: tuple[str, ...] | None
+) -> tuple[MarkerData, int, int]:
+    """The trial's markers (only `names` when given), short gaps filled."""
+    if trial.markers is None:
+        raise DataFileError(
+            f"trial {trial.name!r} has neither markers nor kinematics",
+            hint="give the trial a markers file (TRC/C3D) or a kinematics .mot",
+        )
+    markers = _read_markers(root / trial.markers)
+    filled = fill_marker_gaps(
+        markers if names is None else markers.select(names), session.marker_gap_max_s
+    )
+    return filled.markers, len(filled.filled), len(filled.unfilled)
+
+
 def _kinematics(
     human: HumanModel, trial: TrialConfig, root: Path, session: HumanSessionConfig
 ) -> tuple[JointKinematics, float | None, int, int]:
@@ -119,16 +138,69 @@ def _kinematics(
         q = np.column_stack([table.column(name) for name in human.coordinate_names])
         kinematics = smooth_and_differentiate(table.times_s, q, session.kinematics_cutoff_hz)
         return kinematics, None, 0, 0
-    if trial.markers is None:
-        raise DataFileError(
-            f"trial {trial.name!r} has neither markers nor kinematics",
-            hint="give the trial a markers file (TRC/C3D) or a kinematics .mot",
-        )
-    markers = _read_markers(root / trial.markers)
-    filled = fill_marker_gaps(markers.select(human.markers), session.marker_gap_max_s)
-    ik = solve_ik(human, filled.markers)
+    markers, filled, left = _filled_markers(trial, root, session, human.markers)
+    ik = solve_ik(human, markers)
     kinematics = smooth_and_differentiate(ik.times_s, ik.q, session.kinematics_cutoff_hz)
-    return kinematics, ik.rms_m, len(filled.filled), len(filled.unfilled)
+    return kinematics, ik.rms_m, filled, left
+
+
+def _exobench_moment(
+    human: HumanModel,
+    trial: TrialConfig,
+    root: Path,
+    session: HumanSessionConfig,
+    say: Callable[[str], None],
+) -> dict[str, Any]:
+    say(f"{trial.name}: kinematics")
+    kinematics, rms, filled, left = _kinematics(human, trial, root, session)
+    model = _loaded_model(human, trial, session)
+    say(f"{trial.name}: inverse dynamics")
+    bottom_up = None
+    if trial.force_plates is not None:
+        bottom_up = lumbar_moment_bottom_up(
+            model, kinematics, _ground(root / trial.force_plates, kinematics.times_s)
+        )
+    names = human.coordinate_names
+    return {
+        "times": kinematics.times_s,
+        "tau": lumbar_moment_top_down(model, kinematics),
+        "bottom_up": bottom_up,
+        "rms": rms,
+        "filled": filled,
+        "left": left,
+        "flexion": kinematics.q[:, names.index("pelvis_tilt")]
+        + kinematics.q[:, names.index(LUMBAR_FLEXION)],
+    }
+
+
+def _opensim_moment(
+    human: HumanModel, trial: TrialConfig, root: Path, session: HumanSessionConfig, workdir: Path
+) -> dict[str, Any]:
+    table = None
+    markers = None
+    filled = left = 0
+    if trial.kinematics is not None:
+        table = read_opensim_table(root / trial.kinematics)
+    else:
+        markers, filled, left = _filled_markers(trial, root, session, None)
+    folder = workdir / trial.name
+    folder.mkdir()
+    result = opensim_trial(human, trial, session, root, markers, table, folder)
+    return {
+        "times": result.times_s,
+        "tau": result.tau_dyn_Nm,
+        "bottom_up": None,
+        "rms": result.marker_rms_m,
+        "filled": filled,
+        "left": left,
+        "flexion": result.trunk_flexion_rad,
+    }
+
+
+def _backend_name(session: HumanSessionConfig) -> str:
+    if session.opensim is None:
+        return "exobench (Pinocchio RNEA, top-down)"
+    return f"OpenSim {import_opensim().__version__} (InverseKinematicsTool, InverseDynamicsTool)"
 
 
 def analyze_session(
@@ -166,39 +238,21 @@ def analyze_session(
 
     envelopes: dict[str, EmgEnvelope] = {}
     partial: dict[str, dict[str, Any]] = {}
-    for trial in session.trials:
-        say(f"{trial.name}: kinematics")
-        kinematics, rms, filled, left = _kinematics(human, trial, root, session)
-        model = _loaded_model(human, trial, session)
-        say(f"{trial.name}: inverse dynamics")
-        tau = lumbar_moment_top_down(model, kinematics)
-        bottom_up = None
-        if trial.force_plates is not None:
-            bottom_up = lumbar_moment_bottom_up(
-                model, kinematics, _ground(root / trial.force_plates, kinematics.times_s)
+    with tempfile.TemporaryDirectory(prefix="exobench-opensim-") as scratch:
+        for trial in session.trials:
+            if session.opensim is not None:
+                say(f"{trial.name}: OpenSim inverse kinematics and dynamics")
+                partial[trial.name] = _opensim_moment(human, trial, root, session, Path(scratch))
+            else:
+                partial[trial.name] = _exobench_moment(human, trial, root, session, say)
+            say(f"{trial.name}: EMG")
+            envelope = process_emg(_read_emg(root / trial.emg), channels, settings)
+            values = (
+                envelope.values_V if floor is None else remove_noise_floor(envelope.values_V, floor)
             )
-        say(f"{trial.name}: EMG")
-        envelope = process_emg(_read_emg(root / trial.emg), channels, settings)
-        values = (
-            envelope.values_V if floor is None else remove_noise_floor(envelope.values_V, floor)
-        )
-        envelopes[trial.name] = EmgEnvelope(
-            envelope.names, envelope.times_s, values, envelope.quality
-        )
-        names = human.coordinate_names
-        flexion = (
-            kinematics.q[:, names.index("pelvis_tilt")]
-            + kinematics.q[:, names.index(LUMBAR_FLEXION)]
-        )
-        partial[trial.name] = {
-            "kinematics": kinematics,
-            "tau": tau,
-            "bottom_up": bottom_up,
-            "rms": rms,
-            "filled": filled,
-            "left": left,
-            "flexion": flexion,
-        }
+            envelopes[trial.name] = EmgEnvelope(
+                envelope.names, envelope.times_s, values, envelope.quality
+            )
 
     no_device = [t for t in session.trials if not t.device]
     with_device = [t for t in session.trials if t.device]
@@ -219,7 +273,7 @@ def analyze_session(
     trials: dict[str, TrialAnalysis] = {}
     for trial in session.trials:
         p = partial[trial.name]
-        times = p["kinematics"].times_s
+        times = p["times"]
         activity = envelope_at(envelopes[trial.name], times) / normalization
         trials[trial.name] = TrialAnalysis(
             trial,
@@ -305,6 +359,7 @@ def analyze_session(
         else "still makes a large part of the lumbar torque"
     )
     summary: dict[str, Any] = {
+        "inverse_dynamics": _backend_name(session),
         "channels": list(channels),
         "gains": dict(zip(channels, fit.gains_Nm.tolist(), strict=True)),
         "gains_unit": "N·m per unit of normalized activity (F_i l_i, Eq. 2.6)",

@@ -17,6 +17,7 @@ from scipy.signal import butter, iirnotch, sosfiltfilt, tf2sos
 
 from exobench.errors import SignalError
 from exobench.human.emg_settings import EmgSettings
+from exobench.human.powerline import remove_powerline_hum
 from exobench.io.analog_data import AnalogData
 from exobench.io.resampling import resample_to_times
 
@@ -108,11 +109,15 @@ def check_clipping(
 
 
 def filter_sos(settings: EmgSettings, rate_hz: float) -> NDArray[np.float64]:
-    """The whole filter chain (band-pass, then the notches) as second-order sections."""
+    """The linear filter chain as second-order sections.
+
+    The band-pass, then the notches when the hum is removed by notch filters (a fitted hum is
+    not a filter and is not included).
+    """
     sos = band_pass_sos(settings, rate_hz)
-    if settings.notch_hz is not None:
-        for harmonic in range(1, settings.notch_harmonics + 1):
-            frequency = settings.notch_hz * harmonic
+    if settings.powerline_hz is not None and settings.powerline_removal == "notch":
+        for harmonic in range(1, settings.powerline_harmonics + 1):
+            frequency = settings.powerline_hz * harmonic
             if frequency >= rate_hz / 2.0:
                 break
             b, a = iirnotch(frequency, settings.notch_quality, fs=rate_hz)
@@ -123,7 +128,10 @@ def filter_sos(settings: EmgSettings, rate_hz: float) -> NDArray[np.float64]:
 def filter_emg(
     signal: NDArray[np.float64], rate_hz: float, settings: EmgSettings
 ) -> NDArray[np.float64]:
-    """Band-pass (and notch) raw EMG, zero phase.
+    """Remove the powerline hum (when set) and band-pass raw EMG, zero phase.
+
+    The hum is fitted before the band-pass: a sinusoid cut off at the record's ends makes the
+    band-pass ring there too.
 
     Args:
         signal: (samples,) or (samples x channels) raw EMG [V].
@@ -131,6 +139,14 @@ def filter_emg(
         settings: The processing settings.
     """
     centered = signal - np.mean(signal, axis=0)
+    if settings.powerline_hz is not None and settings.powerline_removal == "fit":
+        centered = remove_powerline_hum(
+            centered,
+            rate_hz,
+            settings.powerline_hz,
+            settings.powerline_harmonics,
+            settings.powerline_block_s,
+        )
     return np.asarray(sosfiltfilt(filter_sos(settings, rate_hz), centered, axis=0))
 
 

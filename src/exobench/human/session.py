@@ -55,6 +55,38 @@ class TrialConfig(StrictConfig):
     force_plates: str | None = Field(None, description=".mot of the ground reaction")
 
 
+class OpenSimConfig(StrictConfig):
+    """Inverse kinematics and dynamics by OpenSim instead of exobench (extra `opensim`).
+
+    Without `model`, the subject's exobench model is exported (`.osim`) and used, so the
+    coordinate and body names below are already right; a model of your own needs its names.
+    """
+
+    model: str | None = Field(
+        None, description=".osim model (relative to the session); the exported subject if omitted"
+    )
+    lumbar_coordinate: str = Field(
+        "lumbar_flexion", description="the L5/S1 flexion coordinate whose moment is τ_dyn"
+    )
+    extension_sign: Literal[-1, 1] = Field(
+        -1, description="τ_dyn = sign × the coordinate's moment (−1: flexion positive, as ours)"
+    )
+    trunk_angle_coordinates: tuple[str, ...] = Field(
+        ("pelvis_tilt", "lumbar_flexion"),
+        min_length=1,
+        description="coordinates whose sum is the waist angle (for the supported window)",
+    )
+    load_bodies: tuple[str, str] = Field(
+        ("hand_r", "hand_l"), description="bodies that each hold half of the load"
+    )
+    load_offset_m: tuple[float, float, float] | None = Field(
+        None,
+        description="where the load sits in each hand body [m]; the exported model's grip, or "
+        "a given model's body origin, if omitted",
+    )
+    ik_accuracy: float = Field(1e-5, gt=0, description="accuracy of OpenSim's IK solver")
+
+
 class HumanSessionConfig(StrictConfig):
     """The whole session (`session.yaml`). Paths are relative to the file."""
 
@@ -63,6 +95,9 @@ class HumanSessionConfig(StrictConfig):
     device: WornDeviceConfig | None = None
     trials: tuple[TrialConfig, ...] = Field(min_length=1)
     truth: str | None = Field(None, description="JSON of the synthetic subject's truth")
+    opensim: OpenSimConfig | None = Field(
+        None, description="run OpenSim's IK and ID instead of exobench's (extra `opensim`)"
+    )
     marker_gap_max_s: float = Field(0.1, gt=0, description="longest marker gap to fill [s]")
     kinematics_cutoff_hz: float = Field(6.0, gt=0, description="low-pass of joint angles [Hz]")
     assumption2_threshold: float = Field(

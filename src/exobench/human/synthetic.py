@@ -73,13 +73,18 @@ class SyntheticSubjectConfig:
         styles: Lifting styles.
         gains_Nm: True gains of the right and left erector spinae [N·m at full activity].
         emg_amplitude_V: RMS of each muscle's sEMG at full activity [V].
-        noise_floor_V: RMS of the white noise floor [V].
+        noise_floor_V: RMS of the white noise floor (0 to Nyquist) [V]: 5 and 6 µV, i.e.
+            3.1 and 3.7 µV in the 20–400 Hz band, within the 3–5 µV baseline that Konrad's
+            "ABC of EMG" (2005) accepts for surface EMG.
         hum_V: Amplitude of the 50 Hz hum [V].
         emg_rate_hz: EMG sampling rate [Hz].
         marker_rate_hz: Marker rate [Hz].
         marker_noise_m: Standard deviation of marker noise [m].
         assist_fraction: Device assist at full bend / the trial's peak moment.
         duration_s: Length of a trial [s].
+        repetitions: Lifts recorded per condition (style, load, device); each has its own
+            left–right share and its own noise.
+        right_share: The right erector's share of the own torque, trial after trial (cycled).
     """
 
     seed: int = 7
@@ -89,14 +94,15 @@ class SyntheticSubjectConfig:
     styles: tuple[str, ...] = ("squat", "stoop")
     gains_Nm: tuple[float, float] = (160.0, 140.0)
     emg_amplitude_V: tuple[float, float] = (8e-4, 6e-4)
-    noise_floor_V: tuple[float, float] = (1.5e-5, 2.0e-5)
+    noise_floor_V: tuple[float, float] = (5e-6, 6e-6)
     hum_V: float = 5e-5
     emg_rate_hz: float = 2000.0
     marker_rate_hz: float = 100.0
     marker_noise_m: float = 0.002
     assist_fraction: float = 0.9
     duration_s: float = 5.0
-    right_share: tuple[float, ...] = field(default=(0.72, 0.50, 0.32, 0.55, 0.62, 0.45, 0.40, 0.58))
+    repetitions: int = 1
+    right_share: tuple[float, ...] = field(default=(0.80, 0.45, 0.22, 0.60, 0.70, 0.35, 0.28, 0.65))
 
 
 def minimum_jerk(s: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -185,7 +191,7 @@ def write_synthetic_session(
     rng = np.random.default_rng(config.seed)
     dimensions = dimensions_from_height(config.height_m, config.mass_kg, "male")
     human = build_human_model(dimensions)
-    settings = EmgSettings(notch_hz=50.0)
+    settings = EmgSettings(powerline_hz=50.0)
     mean_abs = np.sqrt(2.0 / np.pi)
     sigma_bp = filtered_noise_rms(settings, config.emg_rate_hz, NOISE_BAND_HZ)
     gains_per_volt = [
@@ -215,72 +221,79 @@ def write_synthetic_session(
     for load in config.loads_kg:
         for style in config.styles:
             for device in (False, True):
-                name = f"{style}_{load:g}kg_{'device' if device else 'nodevice'}"
-                if progress is not None:
-                    progress(name)
-                bend = bend_profile(frame_times, config.duration_s)
-                q = lift_configuration(human, style, bend)
-                kinematics = smooth_and_differentiate(frame_times, q, cutoff_hz=None)
-                worn = HumanPointMass("device", "torso", DEVICE_MASS_KG, DEVICE_OFFSET_M)
-                model = with_load_and_device(human, load, worn if device else None)
-                tau_dyn = lumbar_moment_top_down(model, kinematics)
-                if device:
-                    on = minimum_jerk((bend - 0.2) / 0.3)
-                    assist = config.assist_fraction * np.max(tau_dyn) * bend * on
-                    own = np.maximum(tau_dyn - assist, 0.0)
-                else:
-                    own = np.maximum(tau_dyn, 0.0)
-                assist = tau_dyn - own
-                share = config.right_share[index % len(config.right_share)]
-                drift = share + 0.12 * np.sin(2 * np.pi * frame_times / config.duration_s + index)
-                own_emg = np.interp(emg_times, frame_times, own)
-                drift_emg = np.interp(emg_times, frame_times, drift)
-                activity = np.column_stack(
-                    [
-                        drift_emg * own_emg / config.gains_Nm[0],
-                        (1 - drift_emg) * own_emg / config.gains_Nm[1],
-                    ]
-                )
-                emg = AnalogData(EMG_CHANNELS, raw_emg(activity), config.emg_rate_hz, ("V", "V"))
-                write_emg_csv(out / f"{name}_emg.csv", emg)
-                fit = MarkerFit(human, human.markers)
-                positions = np.array([fit.positions(config) for config in q])
-                positions += rng.normal(scale=config.marker_noise_m, size=positions.shape)
-                _add_gaps(rng, positions, config.marker_rate_hz)
-                write_trc(
-                    out / f"{name}_markers.trc",
-                    MarkerData(human.markers, positions, config.marker_rate_hz),
-                )
-                ground = root_wrench_world(model, kinematics)
-                _write_ground(
-                    out / f"{name}_grf.mot", frame_times, ground.force_N, ground.moment_Nm, rng
-                )
-                write_opensim_table(
-                    out / f"{name}_truth_kinematics.mot",
-                    "Coordinates",
-                    human.coordinate_names,
-                    frame_times,
-                    q,
-                    in_degrees=True,
-                )
-                trials.append(
-                    {
-                        "name": name,
-                        "load_kg": float(load),
-                        "device": device,
-                        "markers": f"{name}_markers.trc",
-                        "emg": f"{name}_emg.csv",
-                        "force_plates": f"{name}_grf.mot",
+                for repetition in range(1, config.repetitions + 1):
+                    name = f"{style}_{load:g}kg_{'device' if device else 'nodevice'}" + (
+                        f"_{repetition}" if config.repetitions > 1 else ""
+                    )
+                    if progress is not None:
+                        progress(name)
+                    bend = bend_profile(frame_times, config.duration_s)
+                    q = lift_configuration(human, style, bend)
+                    kinematics = smooth_and_differentiate(frame_times, q, cutoff_hz=None)
+                    worn = HumanPointMass("device", "torso", DEVICE_MASS_KG, DEVICE_OFFSET_M)
+                    model = with_load_and_device(human, load, worn if device else None)
+                    tau_dyn = lumbar_moment_top_down(model, kinematics)
+                    if device:
+                        on = minimum_jerk((bend - 0.2) / 0.3)
+                        assist = config.assist_fraction * np.max(tau_dyn) * bend * on
+                        own = np.maximum(tau_dyn - assist, 0.0)
+                    else:
+                        own = np.maximum(tau_dyn, 0.0)
+                    assist = tau_dyn - own
+                    share = config.right_share[index % len(config.right_share)]
+                    drift = share + 0.12 * np.sin(
+                        2 * np.pi * frame_times / config.duration_s + index
+                    )
+                    own_emg = np.interp(emg_times, frame_times, own)
+                    drift_emg = np.interp(emg_times, frame_times, drift)
+                    activity = np.column_stack(
+                        [
+                            drift_emg * own_emg / config.gains_Nm[0],
+                            (1 - drift_emg) * own_emg / config.gains_Nm[1],
+                        ]
+                    )
+                    emg = AnalogData(
+                        EMG_CHANNELS, raw_emg(activity), config.emg_rate_hz, ("V", "V")
+                    )
+                    write_emg_csv(out / f"{name}_emg.csv", emg)
+                    fit = MarkerFit(human, human.markers)
+                    positions = np.array([fit.positions(config) for config in q])
+                    positions += rng.normal(scale=config.marker_noise_m, size=positions.shape)
+                    _add_gaps(rng, positions, config.marker_rate_hz)
+                    write_trc(
+                        out / f"{name}_markers.trc",
+                        MarkerData(human.markers, positions, config.marker_rate_hz),
+                    )
+                    ground = root_wrench_world(model, kinematics)
+                    _write_ground(
+                        out / f"{name}_grf.mot", frame_times, ground.force_N, ground.moment_Nm, rng
+                    )
+                    write_opensim_table(
+                        out / f"{name}_truth_kinematics.mot",
+                        "Coordinates",
+                        human.coordinate_names,
+                        frame_times,
+                        q,
+                        in_degrees=True,
+                    )
+                    trials.append(
+                        {
+                            "name": name,
+                            "load_kg": float(load),
+                            "device": device,
+                            "markers": f"{name}_markers.trc",
+                            "emg": f"{name}_emg.csv",
+                            "force_plates": f"{name}_grf.mot",
+                        }
+                    )
+                    truth_trials[name] = {
+                        "times_s": frame_times.tolist(),
+                        "tau_dyn_Nm": tau_dyn.tolist(),
+                        "tau_own_Nm": own.tolist(),
+                        "tau_assist_Nm": assist.tolist(),
+                        "right_share": float(share),
                     }
-                )
-                truth_trials[name] = {
-                    "times_s": frame_times.tolist(),
-                    "tau_dyn_Nm": tau_dyn.tolist(),
-                    "tau_own_Nm": own.tolist(),
-                    "tau_assist_Nm": assist.tolist(),
-                    "right_share": float(share),
-                }
-                index += 1
+                    index += 1
     truth = {
         "description": "synthetic subject: exact gains and torques (exobench human synth)",
         "gains_Nm_per_V": dict(zip(EMG_CHANNELS, gains_per_volt, strict=True)),
@@ -293,7 +306,7 @@ def write_synthetic_session(
         "subject": {"height_m": config.height_m, "mass_kg": config.mass_kg, "sex": "male"},
         "emg": {
             "channels": list(EMG_CHANNELS),
-            "settings": {"notch_hz": 50.0},
+            "settings": {"powerline_hz": 50.0},
             "rest": "rest_emg.csv",
         },
         "device": {

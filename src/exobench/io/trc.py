@@ -82,8 +82,16 @@ def read_trc(path: Path | str) -> MarkerData:
     return MarkerData(tuple(names), positions, rate, first_time, declared)
 
 
-def write_trc(path: Path | str, markers: MarkerData) -> None:
-    """Write markers as a tab-separated TRC file in millimetres (NaN written as empty cells)."""
+def write_trc(path: Path | str, markers: MarkerData, missing: str = "") -> None:
+    """Write markers as a tab-separated TRC file in millimetres.
+
+    Args:
+        path: The file to write.
+        markers: The markers.
+        missing: What a NaN cell becomes: empty (the usual TRC) or ``"NaN"``, which OpenSim's
+            reader needs when the last marker of a row is missing (it drops trailing empty
+            cells).
+    """
     path = Path(path)
     n = len(markers.names)
     header = [
@@ -99,6 +107,6 @@ def write_trc(path: Path | str, markers: MarkerData) -> None:
     lines = header
     millimetres = markers.positions_m * 1000.0
     for frame, time in enumerate(markers.times_s):
-        cells = ["" if np.isnan(v) else f"{v:.5f}" for v in millimetres[frame].reshape(-1)]
+        cells = [missing if np.isnan(v) else f"{v:.5f}" for v in millimetres[frame].reshape(-1)]
         lines.append(f"{frame + 1}\t{time:.6f}\t" + "\t".join(cells))
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")

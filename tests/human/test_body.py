@@ -125,3 +125,24 @@ def test_tennis_serve_ik_reports_error(data_dir: Path) -> None:
     assert np.isfinite(result.marker_rms_m).all()
     assert result.rms_m < 0.06
     assert set(result.per_marker_rms_m) == set(model.markers)
+
+
+def test_tennis_serve_ik_within_two_centimetres(data_dir: Path) -> None:
+    # The whole serve (1092 frames, gaps filled where short, left out where long), lengths
+    # measured on the markers and placements calibrated on the still first 1.2 s: the marker
+    # RMS is within OpenSim's 2 cm guidance.
+    from exobench.human.inverse_kinematics import calibrate_marker_placements
+    from exobench.human.marker_dimensions import dimensions_from_markers
+    from exobench.io.c3d import read_c3d
+    from exobench.io.marker_gaps import fill_marker_gaps
+
+    markers = read_c3d(
+        data_dir / "kineticstoolkit/kinematics_tennis_serve_nan.c3d"
+    ).markers.without_prefix()
+    filled = fill_marker_gaps(markers, 0.1)
+    assert filled.filled and filled.unfilled
+    generic = build_human_model(dimensions_from_markers(filled.markers, 1.75, 75.0, "male"))
+    model = calibrate_marker_placements(generic, filled.markers, frames=list(range(0, 60, 6)))
+    result = solve_ik(model, filled.markers)
+    assert result.rms_m < 0.02
+    assert np.nanmax(result.marker_rms_m) < 0.06

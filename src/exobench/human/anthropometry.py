@@ -157,6 +157,24 @@ class BodyDimensions:
     shoulder_drop_m: float
 
 
+STERNOCLAVICULAR_FORWARD = 0.025
+"""The sternoclavicular joint ahead of C7/T1, as a fraction of stature (the jugular notch)."""
+STERNOCLAVICULAR_LATERAL = 0.012
+"""The sternoclavicular joint from the mid-sagittal plane, as a fraction of stature."""
+
+
+def sternoclavicular_offset_m(d: BodyDimensions, sign: float) -> NDArray[np.float64]:
+    """The sternoclavicular joint relative to C7/T1 (x anterior, y left, z up) [m].
+
+    At the shoulder centres' height, so that the clavicle (to the shoulder centre) lies level in
+    the neutral pose. `sign` is +1 for the left side, −1 for the right.
+    """
+    h = d.height_m
+    return np.array(
+        [STERNOCLAVICULAR_FORWARD * h, sign * STERNOCLAVICULAR_LATERAL * h, -d.shoulder_drop_m]
+    )
+
+
 def dimensions_from_height(height_m: float, mass_kg: float, sex: Sex) -> BodyDimensions:
     """Segment lengths in proportion to stature (Drillis–Contini)."""
     h = height_m

@@ -20,7 +20,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from exobench.errors import HumanModelError, format_choices
-from exobench.human.anthropometry import BodyDimensions, segment_inertia
+from exobench.human.anthropometry import BodyDimensions, segment_inertia, sternoclavicular_offset_m
 from exobench.human.marker_placement import default_marker_placements
 
 X = np.array([1.0, 0.0, 0.0])
@@ -54,7 +54,7 @@ class HumanModel:
     """The skeletal model of one subject.
 
     Attributes:
-        model: The Pinocchio model (30 DoF, plain vector configuration).
+        model: The Pinocchio model (40 DoF, plain vector configuration).
         dimensions: The segment lengths and body mass it was built from.
         segments: Segment name → the Pinocchio joint that carries it.
         markers: Marker names (frames of the model).
@@ -179,8 +179,9 @@ def build_human_model(
             Plug-in-Gait-like defaults scaled to the subject when omitted.
 
     Returns:
-        The model, its coordinates in the order pelvis (6), lumbar (3), neck, shoulders (3 each),
-        elbows, wrists, hips (3 each), knees, ankles.
+        The model, its coordinates in the order pelvis (6), lumbar (3), neck (3), then per side
+        the shoulder girdle (elevation, protraction), shoulder (3), elbow, forearm rotation,
+        wrist (flexion, deviation), hip (3), knee, ankle.
     """
     d = dimensions
     if d.height_m <= 0 or d.mass_kg <= 0:
@@ -242,13 +243,42 @@ def build_human_model(
     # Dumas's torso frame has its origin at the lower neck joint.
     body(torso, "torso", d.torso_m, neck_base)
     neck = add(torso, _revolute(Y), neck_base, "neck_flexion", -60.0, 80.0)
+    neck = add(neck, _revolute(X), zero, "neck_bending", -50.0, 50.0)
+    neck = add(neck, _revolute(Z), zero, "neck_rotation", -80.0, 80.0)
     body(neck, "head", d.head_m, zero)
     for side, sign in (("r", -1.0), ("l", 1.0)):
         left = side == "l"
         shoulder_at = neck_base + np.array(
             [0.0, sign * d.shoulder_half_width_m, -d.shoulder_drop_m]
         )
-        shoulder = add(torso, _revolute(-Y), shoulder_at, f"shoulder_flexion_{side}", -180.0, 180.0)
+        # The shoulder girdle (clavicle and scapula, massless: Dumas counts them in the torso)
+        # turns about the sternoclavicular joint: elevation and protraction move the shoulder
+        # centre and the acromion marker, which an overhead arm needs.
+        clavicle_at = neck_base + sternoclavicular_offset_m(d, sign)
+        girdle = add(
+            torso, _revolute(sign * X), clavicle_at, f"shoulder_elevation_{side}", -15.0, 45.0
+        )
+        girdle = add(
+            girdle, _revolute(-sign * Z), zero, f"shoulder_protraction_{side}", -30.0, 35.0
+        )
+        segments[f"shoulder_girdle_{side}"] = girdle
+        model.addFrame(
+            pin.Frame(
+                f"segment_shoulder_girdle_{side}",
+                girdle,
+                0,
+                pin.SE3.Identity(),
+                pin.FrameType.OP_FRAME,
+            )
+        )
+        shoulder = add(
+            girdle,
+            _revolute(-Y),
+            shoulder_at - clavicle_at,
+            f"shoulder_flexion_{side}",
+            -180.0,
+            180.0,
+        )
         shoulder = add(
             shoulder, _revolute(sign * X), zero, f"shoulder_abduction_{side}", -180.0, 180.0
         )
@@ -264,6 +294,7 @@ def build_human_model(
             -5.0,
             150.0,
         )
+        elbow = add(elbow, _revolute(sign * Z), zero, f"forearm_rotation_{side}", -90.0, 90.0)
         body(elbow, f"forearm_{side}", d.forearm_m, zero, left, "forearm")
         wrist = add(
             elbow,
@@ -273,6 +304,7 @@ def build_human_model(
             -80.0,
             80.0,
         )
+        wrist = add(wrist, _revolute(sign * X), zero, f"wrist_deviation_{side}", -30.0, 40.0)
         body(wrist, f"hand_{side}", d.hand_m, zero, left, "hand")
         model.addFrame(
             pin.Frame(

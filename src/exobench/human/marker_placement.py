@@ -8,10 +8,9 @@ subject's markers really are.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+import numpy as np
 
-if TYPE_CHECKING:
-    from exobench.human.anthropometry import BodyDimensions
+from exobench.human.anthropometry import BodyDimensions, sternoclavicular_offset_m
 
 MarkerPlacements = dict[str, tuple[str, tuple[float, float, float]]]
 
@@ -32,9 +31,13 @@ def default_marker_placements(d: BodyDimensions) -> MarkerPlacements:
             {
                 f"{side}ASI": ("pelvis", (0.035 * h, sign * 0.07 * h, 0.03 * h)),
                 f"{side}PSI": ("pelvis", (-0.06 * h, sign * 0.025 * h, 0.05 * h)),
+                # The acromion, on the shoulder girdle (frame at the sternoclavicular joint).
                 f"{side}SHO": (
-                    "torso",
-                    (0.0, sign * (d.shoulder_half_width_m + 0.01 * h), d.torso_m - 0.005 * h),
+                    f"shoulder_girdle_{s}",
+                    tuple(
+                        np.array([0.0, sign * (d.shoulder_half_width_m + 0.01 * h), -0.005 * h])
+                        - sternoclavicular_offset_m(d, sign)
+                    ),
                 ),
                 f"{side}FHD": ("head", (0.06 * h, sign * 0.03 * h, 0.12 * h)),
                 f"{side}BHD": ("head", (-0.04 * h, sign * 0.03 * h, 0.11 * h)),

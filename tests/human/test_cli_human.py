@@ -83,3 +83,17 @@ def test_c3d_with_gaps_as_emg_source_reports_channels(
     path = _edited(session, tmp_path, lambda d: d["trials"][0].update(emg=str(gappy)))
     assert main(["human", "analyze", str(path), "--out", str(tmp_path / "D"), "--quiet"]) == 2
     assert "ES_right" in capsys.readouterr().err
+
+
+def test_opensim_backend_without_opensim(session: Path, tmp_path: Path, monkeypatch, capsys):
+    # An `opensim:` section where the extra is not installed: one line naming the fix, exit 2,
+    # no output folder.
+    import sys
+
+    monkeypatch.setitem(sys.modules, "opensim", None)
+    path = _edited(session, tmp_path, lambda d: d.update(opensim={}))
+    out = tmp_path / "D"
+    assert main(["human", "analyze", str(path), "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "OpenSim is not installed" in err[0] and "[opensim]" in err[0]
+    assert not out.exists()

@@ -8,6 +8,7 @@ own torque with the device, the ratio statistics per load and the verdict on Ass
 
 from __future__ import annotations
 
+import contextlib
 import json
 import tempfile
 from collections.abc import Callable
@@ -114,6 +115,19 @@ def _loaded_model(human: HumanModel, trial: TrialConfig, session: HumanSessionCo
     return with_load_and_device(human, trial.load_kg, device)
 
 
+@dataclass(frozen=True)
+class _TrialMoment:
+    """One trial's kinematic side, from exobench or OpenSim."""
+
+    times: NDArray[np.float64]
+    tau: NDArray[np.float64]
+    bottom_up: NDArray[np.float64] | None
+    rms: float | None
+    filled: int
+    left: int
+    flexion: NDArray[np.float64]
+
+
 def _filled_markers(
     trial: TrialConfig, root: Path, session: HumanSessionConfig, names: tuple[str, ...] | None
 ) -> tuple[MarkerData, int, int]:
@@ -150,7 +164,7 @@ def _exobench_moment(
     root: Path,
     session: HumanSessionConfig,
     say: Callable[[str], None],
-) -> dict[str, Any]:
+) -> _TrialMoment:
     say(f"{trial.name}: kinematics")
     kinematics, rms, filled, left = _kinematics(human, trial, root, session)
     model = _loaded_model(human, trial, session)
@@ -161,21 +175,21 @@ def _exobench_moment(
             model, kinematics, _ground(root / trial.force_plates, kinematics.times_s)
         )
     names = human.coordinate_names
-    return {
-        "times": kinematics.times_s,
-        "tau": lumbar_moment_top_down(model, kinematics),
-        "bottom_up": bottom_up,
-        "rms": rms,
-        "filled": filled,
-        "left": left,
-        "flexion": kinematics.q[:, names.index("pelvis_tilt")]
+    return _TrialMoment(
+        times=kinematics.times_s,
+        tau=lumbar_moment_top_down(model, kinematics),
+        bottom_up=bottom_up,
+        rms=rms,
+        filled=filled,
+        left=left,
+        flexion=kinematics.q[:, names.index("pelvis_tilt")]
         + kinematics.q[:, names.index(LUMBAR_FLEXION)],
-    }
+    )
 
 
 def _opensim_moment(
     human: HumanModel, trial: TrialConfig, root: Path, session: HumanSessionConfig, workdir: Path
-) -> dict[str, Any]:
+) -> _TrialMoment:
     table = None
     markers = None
     filled = left = 0
@@ -186,15 +200,15 @@ def _opensim_moment(
     folder = workdir / trial.name
     folder.mkdir()
     result = opensim_trial(human, trial, session, root, markers, table, folder)
-    return {
-        "times": result.times_s,
-        "tau": result.tau_dyn_Nm,
-        "bottom_up": None,
-        "rms": result.marker_rms_m,
-        "filled": filled,
-        "left": left,
-        "flexion": result.trunk_flexion_rad,
-    }
+    return _TrialMoment(
+        times=result.times_s,
+        tau=result.tau_dyn_Nm,
+        bottom_up=None,
+        rms=result.marker_rms_m,
+        filled=filled,
+        left=left,
+        flexion=result.trunk_flexion_rad,
+    )
 
 
 def _backend_name(session: HumanSessionConfig) -> str:
@@ -237,8 +251,14 @@ def analyze_session(
         floor = np.mean(rest.values_V, axis=0)
 
     envelopes: dict[str, EmgEnvelope] = {}
-    partial: dict[str, dict[str, Any]] = {}
-    with tempfile.TemporaryDirectory(prefix="exobench-opensim-") as scratch:
+    partial: dict[str, _TrialMoment] = {}
+    # OpenSim's tools work on files: a scratch folder for them, gone when the analysis ends.
+    scratch_folder = (
+        tempfile.TemporaryDirectory(prefix="exobench-opensim-")
+        if session.opensim is not None
+        else contextlib.nullcontext("")
+    )
+    with scratch_folder as scratch:
         for trial in session.trials:
             if session.opensim is not None:
                 say(f"{trial.name}: OpenSim inverse kinematics and dynamics")
@@ -273,18 +293,17 @@ def analyze_session(
     trials: dict[str, TrialAnalysis] = {}
     for trial in session.trials:
         p = partial[trial.name]
-        times = p["times"]
-        activity = envelope_at(envelopes[trial.name], times) / normalization
+        activity = envelope_at(envelopes[trial.name], p.times) / normalization
         trials[trial.name] = TrialAnalysis(
             trial,
-            times,
-            p["flexion"],
-            p["tau"],
-            p["bottom_up"],
+            p.times,
+            p.flexion,
+            p.tau,
+            p.bottom_up,
             activity,
-            p["rms"],
-            p["filled"],
-            p["left"],
+            p.rms,
+            p.filled,
+            p.left,
             tuple(q.channel for q in envelopes[trial.name].quality if q.clipped),
         )
     say("identifying gains")

@@ -36,7 +36,9 @@ def test_analyze_writes_summary_and_plots(session: Path, tmp_path: Path) -> None
     for group in summary["per_load"].values():
         assert {"ratio_mean", "ratio_sd"} <= set(group)
     assert (out / "ratio_table.csv").read_text().startswith("load_kg,ratio_mean")
-    assert len(list((out / "figures").glob("*.png"))) == 8
+    figures = {f.name for f in (out / "figures").glob("*.png")}
+    assert {"load_5kg.png", "load_10kg.png"} <= figures
+    assert len(figures) == 8 + 2  # one per trial, one per load (Figs. 2.7–2.8)
 
 
 def _edited(session: Path, tmp_path: Path, edit) -> Path:

@@ -25,17 +25,8 @@ def write_ratio_table(path: Path, summary: dict[str, Any]) -> None:
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
-def plot_trial(path: Path, result: TrialAnalysis, own_Nm: np.ndarray, title: str) -> None:
-    """Figs. 2.7–2.8 of the thesis: τ_dyn, the EMG-estimated torque and the waist angle.
-
-    Blue: `τ_dyn` by inverse dynamics; red: `τ_joint` from the EMG; green: the waist angle.
-    """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    figure, axis = plt.subplots(figsize=(7.5, 4.0))
+def _draw_trial(axis: Any, result: TrialAnalysis, own_Nm: np.ndarray, legend: bool) -> None:
+    """τ_dyn (blue, bottom-up dotted), the EMG-estimated τ_joint (red), the waist angle (green)."""
     axis.plot(result.times_s, result.tau_dyn_Nm, color="tab:blue", label="τ_dyn (inverse dynamics)")
     if result.tau_dyn_bottom_up_Nm is not None:
         axis.plot(
@@ -55,12 +46,65 @@ def plot_trial(path: Path, result: TrialAnalysis, own_Nm: np.ndarray, title: str
         result.times_s, np.rad2deg(result.trunk_flexion_rad), color="tab:green", label="waist angle"
     )
     second.set_ylabel("waist (trunk) flexion [deg]", color="tab:green")
-    lines = axis.get_legend_handles_labels()[0] + second.get_legend_handles_labels()[0]
-    labels = axis.get_legend_handles_labels()[1] + second.get_legend_handles_labels()[1]
-    axis.legend(lines, labels, loc="upper right", fontsize=8)
+    if legend:
+        lines = axis.get_legend_handles_labels()[0] + second.get_legend_handles_labels()[0]
+        labels = axis.get_legend_handles_labels()[1] + second.get_legend_handles_labels()[1]
+        axis.legend(lines, labels, loc="upper right", fontsize=8)
+
+
+def plot_trial(path: Path, result: TrialAnalysis, own_Nm: np.ndarray, title: str) -> None:
+    """One trial as in Figs. 2.7–2.8 of the thesis: τ_dyn, the EMG torque, the waist angle."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figure, axis = plt.subplots(figsize=(7.5, 4.0))
+    _draw_trial(axis, result, own_Nm, legend=True)
     axis.set_title(title)
     figure.tight_layout()
     figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
+def plot_load(
+    path: Path,
+    load_kg: float,
+    trials: list[tuple[str, TrialAnalysis, np.ndarray]],
+    group: dict[str, Any] | None,
+) -> None:
+    """Figs. 2.7 (5 kg) and 2.8 (10 kg) of the thesis: every trial of one load side by side.
+
+    Without the device on the left, with it on the right; the title gives the load's ratio
+    `τ_joint / max|τ_dyn|` over the supported window (mean ± SD).
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    without = [t for t in trials if not t[1].config.device]
+    with_device = [t for t in trials if t[1].config.device]
+    rows = max(len(without), len(with_device), 1)
+    figure, axes = plt.subplots(rows, 2, figsize=(13.0, 3.4 * rows), squeeze=False)
+    for column, chosen in enumerate((without, with_device)):
+        for row in range(rows):
+            axis = axes[row][column]
+            if row >= len(chosen):
+                axis.set_visible(False)
+                continue
+            name, result, own = chosen[row]
+            _draw_trial(axis, result, own, legend=row == 0 and column == 0)
+            axis.set_title(name, fontsize=10)
+    heading = f"{load_kg:g} kg: without the device (left), with it (right)"
+    if group is not None:
+        heading += (
+            f"; τ_joint / max|τ_dyn| with the device {group['ratio_mean']:.3f} ± "
+            f"{group['ratio_sd']:.3f}"
+        )
+    figure.suptitle(heading)
+    figure.tight_layout()
+    figure.savefig(path, dpi=100)
     plt.close(figure)
 
 
@@ -84,6 +128,14 @@ def write_analysis(out: Path, summary: dict[str, Any]) -> dict[str, Any]:
             result,
             own,
             f"{name}: {result.config.load_kg:g} kg, {kind}",
+        )
+    loads = sorted({result.config.load_kg for result, _ in trials.values()})
+    for load in loads:
+        plot_load(
+            out / "figures" / f"load_{load:g}kg.png",
+            load,
+            [(n, r, o) for n, (r, o) in trials.items() if r.config.load_kg == load],
+            summary["per_load"].get(f"{load:g}kg"),
         )
     write_ratio_table(out / "ratio_table.csv", summary)
     write_json(out / "summary.json", summary)

@@ -24,7 +24,6 @@ from exobench.human.anthropometry import dimensions_from_height
 from exobench.human.body import (
     LUMBAR_FLEXION,
     HumanModel,
-    HumanPointMass,
     build_human_model,
     with_load_and_device,
 )
@@ -35,7 +34,7 @@ from exobench.human.kinematics_filter import JointKinematics, smooth_and_differe
 from exobench.human.marker_dimensions import dimensions_from_markers
 from exobench.human.opensim_backend import opensim_trial
 from exobench.human.opensim_model import import_opensim
-from exobench.human.session import HumanSessionConfig, TrialConfig
+from exobench.human.session import HumanSessionConfig, TrialConfig, worn_device
 from exobench.human.strategy import (
     identify_gains,
     own_torque,
@@ -105,16 +104,6 @@ def _ground(path: Path, times_s: NDArray[np.float64]) -> GroundWrench:
     return GroundWrench.from_center_of_pressure(force, cop, free)
 
 
-def _loaded_model(human: HumanModel, trial: TrialConfig, session: HumanSessionConfig) -> HumanModel:
-    worn = session.device
-    device = (
-        HumanPointMass("device", worn.segment, worn.mass_kg, worn.offset_m)
-        if trial.device and worn is not None
-        else None
-    )
-    return with_load_and_device(human, trial.load_kg, device)
-
-
 @dataclass(frozen=True)
 class _TrialMoment:
     """One trial's kinematic side, from exobench or OpenSim."""
@@ -167,7 +156,7 @@ def _exobench_moment(
 ) -> _TrialMoment:
     say(f"{trial.name}: kinematics")
     kinematics, rms, filled, left = _kinematics(human, trial, root, session)
-    model = _loaded_model(human, trial, session)
+    model = with_load_and_device(human, trial.load_kg, worn_device(session, trial))
     say(f"{trial.name}: inverse dynamics")
     bottom_up = None
     if trial.force_plates is not None:

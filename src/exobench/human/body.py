@@ -140,12 +140,10 @@ class HumanModel:
         )
 
 
-def with_load_and_device(
-    human: HumanModel,
-    load_kg: float,
-    device: HumanPointMass | None = None,
-) -> HumanModel:
-    """The model holding `load_kg` in its hands (half at each grip) and wearing `device`."""
+def load_and_device_masses(
+    human: HumanModel, load_kg: float, device: HumanPointMass | None = None
+) -> list[HumanPointMass]:
+    """The load (half at each grip, on the hand segments) and the worn device as point masses."""
     hand = human.dimensions.hand_m
     masses = [
         HumanPointMass("load_r", "hand_r", load_kg / 2, (0.0, 0.0, -hand)),
@@ -153,7 +151,16 @@ def with_load_and_device(
     ]
     if device is not None:
         masses.append(device)
-    return human.with_point_masses(masses)
+    return masses
+
+
+def with_load_and_device(
+    human: HumanModel,
+    load_kg: float,
+    device: HumanPointMass | None = None,
+) -> HumanModel:
+    """The model holding `load_kg` in its hands (half at each grip) and wearing `device`."""
+    return human.with_point_masses(load_and_device_masses(human, load_kg, device))
 
 
 def _revolute(axis: NDArray[np.float64]) -> pin.JointModel:

@@ -10,18 +10,18 @@ smooths its own.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 
 from exobench.errors import HumanModelError
-from exobench.human.body import HumanModel, HumanPointMass
+from exobench.human.body import HumanModel, HumanPointMass, load_and_device_masses
 from exobench.human.kinematics_filter import smooth_and_differentiate
 from exobench.human.opensim_model import add_point_masses, load_osim, write_osim
 from exobench.human.opensim_tools import run_opensim_id, run_opensim_ik
-from exobench.human.session import HumanSessionConfig, TrialConfig
+from exobench.human.session import HumanSessionConfig, TrialConfig, worn_device
 from exobench.io.marker_data import MarkerData
 from exobench.io.opensim_table import OpenSimTable
 
@@ -48,25 +48,26 @@ class OpenSimTrial:
 def trial_point_masses(
     human: HumanModel, trial: TrialConfig, session: HumanSessionConfig
 ) -> list[HumanPointMass]:
-    """The load (half in each hand body) and the device, named as the OpenSim bodies."""
+    """The load (half in each hand body) and the device, named as the OpenSim bodies.
+
+    On the exported model these are exobench's own (`load_and_device_masses`); a model of your
+    own gets the load on its `load_bodies`, at `load_offset_m` (its bodies' origins by default).
+    """
     settings = session.opensim
     if settings is None:
         raise HumanModelError("the session has no opensim section")
+    masses = load_and_device_masses(human, trial.load_kg, worn_device(session, trial))
     if settings.load_offset_m is not None:
         offset = settings.load_offset_m
     elif settings.model is None:
-        offset = (0.0, 0.0, -human.dimensions.hand_m)
+        offset = masses[0].offset_m  # the exported model's grip
     else:
         offset = (0.0, 0.0, 0.0)
-    right, left = settings.load_bodies
-    masses = [
-        HumanPointMass("load_r", right, trial.load_kg / 2, offset),
-        HumanPointMass("load_l", left, trial.load_kg / 2, offset),
+    loads = [
+        replace(mass, segment=body, offset_m=offset)
+        for mass, body in zip(masses[:2], settings.load_bodies, strict=True)
     ]
-    if trial.device and session.device is not None:
-        worn = session.device
-        masses.append(HumanPointMass("device", worn.segment, worn.mass_kg, worn.offset_m))
-    return masses
+    return loads + masses[2:]
 
 
 def opensim_trial(

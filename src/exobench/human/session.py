@@ -7,6 +7,7 @@ from typing import Literal
 
 from pydantic import Field
 
+from exobench.human.body import HumanPointMass
 from exobench.human.emg_settings import EmgSettings
 from exobench.io.config_file import StrictConfig, load_config
 
@@ -103,6 +104,14 @@ class HumanSessionConfig(StrictConfig):
     assumption2_threshold: float = Field(
         0.15, gt=0, lt=1, description="ratio mean below which the user is judged relaxed"
     )
+
+
+def worn_device(session: HumanSessionConfig, trial: TrialConfig) -> HumanPointMass | None:
+    """The device as a point mass when the trial wears it, else None."""
+    worn = session.device
+    if not trial.device or worn is None:
+        return None
+    return HumanPointMass("device", worn.segment, worn.mass_kg, worn.offset_m)
 
 
 def load_session(path: Path) -> HumanSessionConfig:

@@ -221,25 +221,30 @@ def write_synthetic_session(
     for load in config.loads_kg:
         for style in config.styles:
             for device in (False, True):
+                # The motion and its moments are the condition's; each repetition draws its own
+                # EMG, marker and force-plate noise and its own left-right share.
+                bend = bend_profile(frame_times, config.duration_s)
+                q = lift_configuration(human, style, bend)
+                kinematics = smooth_and_differentiate(frame_times, q, cutoff_hz=None)
+                worn = HumanPointMass("device", "torso", DEVICE_MASS_KG, DEVICE_OFFSET_M)
+                model = with_load_and_device(human, load, worn if device else None)
+                tau_dyn = lumbar_moment_top_down(model, kinematics)
+                if device:
+                    on = minimum_jerk((bend - 0.2) / 0.3)
+                    assist = config.assist_fraction * np.max(tau_dyn) * bend * on
+                    own = np.maximum(tau_dyn - assist, 0.0)
+                else:
+                    own = np.maximum(tau_dyn, 0.0)
+                assist = tau_dyn - own
+                fit = MarkerFit(human, human.markers)
+                exact_positions = np.array([fit.positions(pose) for pose in q])
+                ground = root_wrench_world(model, kinematics)
                 for repetition in range(1, config.repetitions + 1):
                     name = f"{style}_{load:g}kg_{'device' if device else 'nodevice'}" + (
                         f"_{repetition}" if config.repetitions > 1 else ""
                     )
                     if progress is not None:
                         progress(name)
-                    bend = bend_profile(frame_times, config.duration_s)
-                    q = lift_configuration(human, style, bend)
-                    kinematics = smooth_and_differentiate(frame_times, q, cutoff_hz=None)
-                    worn = HumanPointMass("device", "torso", DEVICE_MASS_KG, DEVICE_OFFSET_M)
-                    model = with_load_and_device(human, load, worn if device else None)
-                    tau_dyn = lumbar_moment_top_down(model, kinematics)
-                    if device:
-                        on = minimum_jerk((bend - 0.2) / 0.3)
-                        assist = config.assist_fraction * np.max(tau_dyn) * bend * on
-                        own = np.maximum(tau_dyn - assist, 0.0)
-                    else:
-                        own = np.maximum(tau_dyn, 0.0)
-                    assist = tau_dyn - own
                     share = config.right_share[index % len(config.right_share)]
                     drift = share + 0.12 * np.sin(
                         2 * np.pi * frame_times / config.duration_s + index
@@ -256,15 +261,14 @@ def write_synthetic_session(
                         EMG_CHANNELS, raw_emg(activity), config.emg_rate_hz, ("V", "V")
                     )
                     write_emg_csv(out / f"{name}_emg.csv", emg)
-                    fit = MarkerFit(human, human.markers)
-                    positions = np.array([fit.positions(config) for config in q])
-                    positions += rng.normal(scale=config.marker_noise_m, size=positions.shape)
+                    positions = exact_positions + rng.normal(
+                        scale=config.marker_noise_m, size=exact_positions.shape
+                    )
                     _add_gaps(rng, positions, config.marker_rate_hz)
                     write_trc(
                         out / f"{name}_markers.trc",
                         MarkerData(human.markers, positions, config.marker_rate_hz),
                     )
-                    ground = root_wrench_world(model, kinematics)
                     _write_ground(
                         out / f"{name}_grf.mot", frame_times, ground.force_N, ground.moment_Nm, rng
                     )

@@ -223,6 +223,10 @@ def build_human_model(
     ) -> None:
         mass, com, tensor = segment_inertia(table or segment, d.sex, d.mass_kg, length, left)
         model.appendBodyToJoint(joint, pin.Inertia(mass, origin + com, tensor), pin.SE3.Identity())
+        register(joint, segment)
+
+    def register(joint: int, segment: str) -> None:
+        """Name the segment a joint carries (markers and point masses attach to it)."""
         segments[segment] = joint
         model.addFrame(
             pin.Frame(f"segment_{segment}", joint, 0, pin.SE3.Identity(), pin.FrameType.OP_FRAME)
@@ -268,16 +272,7 @@ def build_human_model(
         girdle = add(
             girdle, _revolute(-sign * Z), zero, f"shoulder_protraction_{side}", -30.0, 35.0
         )
-        segments[f"shoulder_girdle_{side}"] = girdle
-        model.addFrame(
-            pin.Frame(
-                f"segment_shoulder_girdle_{side}",
-                girdle,
-                0,
-                pin.SE3.Identity(),
-                pin.FrameType.OP_FRAME,
-            )
-        )
+        register(girdle, f"shoulder_girdle_{side}")
         shoulder = add(
             girdle,
             _revolute(-Y),

@@ -20,7 +20,8 @@ from exobench.devices.schedule import parse_schedule
 from exobench.evaluation.config import EvaluationConfig
 from exobench.evaluation.evaluate import run_evaluation
 from exobench.experiments.hold import HoldConfig, run_hold
-from exobench.experiments.lift_run import LiftRunConfig, run_lift
+from exobench.experiments.lift_config import LiftRunConfig
+from exobench.experiments.lift_run import run_lift
 from exobench.experiments.stand import StandConfig, run_stand
 from exobench.motion.vector_field import VectorField
 from exobench.robot.model import load_robot_model

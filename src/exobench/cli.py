@@ -120,7 +120,8 @@ def _cmd_sim_hold(args: argparse.Namespace) -> int:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from exobench.experiments.lift_run import LiftRunConfig, run_lift
+    from exobench.experiments.lift_config import LiftRunConfig
+    from exobench.experiments.lift_run import run_lift
     from exobench.io.config_file import load_yaml_mapping, validate_config
     from exobench.io.run_directory import check_new_run_directory
 
@@ -205,7 +206,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 def _cmd_config_schema(args: argparse.Namespace) -> int:
     from exobench.evaluation.config import EvaluationConfig
     from exobench.experiments.hold import HoldConfig
-    from exobench.experiments.lift_run import LiftRunConfig
+    from exobench.experiments.lift_config import LiftRunConfig
     from exobench.experiments.stand import StandConfig
     from exobench.io.config_file import StrictConfig
 

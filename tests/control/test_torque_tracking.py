@@ -19,7 +19,7 @@ def _controller(config=None):
     trajectory = JointTrajectory(X * 4.0, ("WAIST_P",), (0.9 * (1 - BLEND))[:, None])
     command = PathCommand(JointPath(trajectory), ("WAIST_P", "OTHER"), np.array([0.0, 0.3]))
     controller = TorqueTrackingController(command, NEED, 0, 0.005, config)
-    controller.reset(0.0)
+    controller.reset(_sensors(0.0))
     return controller
 
 

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 from exobench.devices import build_device
-from exobench.experiments.posture_config import PostureConfig
-from exobench.experiments.robot_config import wrist_loads
 from exobench.robot.interface import JointCommand
 from exobench.robot.model import load_robot_model
+from exobench.robot.posture import PostureConfig
+from exobench.robot.robot_config import wrist_loads
 from exobench.sim.plant import MujocoPlant
 from exobench.sim.scene import build_scene
 

@@ -6,6 +6,7 @@ from exobench.cli import main
 from exobench.devices.config import IdealTorqueConfig, TorquePoint
 from exobench.devices.schedule import parse_schedule
 from exobench.experiments.hold import HoldConfig, run_hold, settle_windows
+from tests.rendering import check_rendered
 
 
 def test_settle_windows():
@@ -47,7 +48,7 @@ def test_pneumatic_device_static_check_at_waist_and_hips(tmp_path):
     )
     for name in ("hold.png", "device_truth.csv", "timeseries.csv", "config.yaml"):
         assert (out / name).is_file()
-    assert (out / "snapshot.png").is_file() or "snapshot_skipped" in summary
+    check_rendered(out / "snapshot.png", summary)
 
 
 def test_ideal_device_static_check(tmp_path):

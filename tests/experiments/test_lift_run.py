@@ -5,11 +5,9 @@ import json
 import pytest
 
 from exobench.cli import main
-from exobench.experiments.lift_run import (
-    LiftRunConfig,
-    TorqueTrackingControllerConfig,
-    run_lift,
-)
+from exobench.experiments.lift_config import LiftRunConfig, TorqueTrackingControllerConfig
+from exobench.experiments.lift_run import run_lift
+from tests.rendering import check_rendered
 
 
 @pytest.mark.slow
@@ -27,7 +25,7 @@ def test_vector_field_reproduces_lift_hold_lower_with_the_device(tmp_path):
     assert s["lift_start_s"] > 2.0
     for name in ("run.png", "xtau.png", "controller.csv", "device_truth.csv", "motion.csv"):
         assert (out / name).is_file()
-    assert (out / "strip.png").is_file() or "snapshot_skipped" in s
+    check_rendered(out / "strip.png", s)
 
 
 @pytest.mark.slow

@@ -7,6 +7,7 @@ from exobench.cli import main
 from exobench.experiments.stand import StandConfig, run_stand
 from exobench.io.timeseries import read_timeseries_csv
 from exobench.sim.config import NoiseConfig, SimConfig
+from tests.rendering import check_rendered
 
 
 def test_short_stand_writes_a_complete_run_directory(tmp_path):
@@ -91,4 +92,4 @@ def test_stands_for_30_s(tmp_path, load):
     assert summary["mujoco_warnings"] == 0
     assert summary["total_mass_kg"] == pytest.approx(62.4 + 2 * load)
     assert abs(summary["foot_force_weight_error_pct"]) < 1.0
-    assert (out / "snapshot.png").is_file() or "snapshot_skipped" in summary
+    check_rendered(out / "snapshot.png", summary)

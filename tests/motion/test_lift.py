@@ -4,10 +4,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from exobench.experiments.robot_config import wrist_loads
 from exobench.motion.lift import LiftMotionConfig, lift_trajectory
 from exobench.robot.floating_base import configuration_with_foot_fixed
 from exobench.robot.model import load_robot_model
+from exobench.robot.robot_config import wrist_loads
 
 
 @pytest.fixture(scope="module")
@@ -63,4 +63,8 @@ def test_lift_is_cached_as_a_trajectory_file(lift, tmp_path, monkeypatch):
     files = list((tmp_path / "motions").glob("lift-*.csv"))
     assert len(files) == 1
     np.testing.assert_allclose(again.positions_rad, trajectory.positions_rad, atol=1e-7)
-    assert lift_trajectory(robot).phases == again.phases
+    cached = lift_trajectory(robot)
+    assert cached.phases == again.phases
+    # The run that solved the lift (cold cache) gets exactly what later runs read back.
+    np.testing.assert_array_equal(cached.positions_rad, again.positions_rad)
+    np.testing.assert_array_equal(cached.times_s, again.times_s)

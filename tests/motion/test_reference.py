@@ -2,7 +2,6 @@ import mujoco
 import numpy as np
 import pytest
 
-from exobench.experiments.robot_config import wrist_loads
 from exobench.motion.lift import lift_trajectory
 from exobench.motion.path import JointPath
 from exobench.motion.reference import (
@@ -12,6 +11,7 @@ from exobench.motion.reference import (
     pendulum_reference,
 )
 from exobench.robot.model import load_robot_model
+from exobench.robot.robot_config import wrist_loads
 from exobench.sim.scene import build_scene
 from tests.mujoco_state import mujoco_force_to_pin, pin_to_mujoco
 

@@ -15,22 +15,27 @@ class PostureHoldController:
     """Commands a constant posture, as a position-controlled humanoid holds a stance.
 
     Args:
-        n_joints: Number of joints it commands.
+        target_rad: The posture to hold [rad], in joint order.
     """
 
-    def __init__(self, n_joints: int) -> None:
-        self.n_joints = n_joints
-        self._target: FloatArray | None = None
+    def __init__(self, target_rad: FloatArray) -> None:
+        self.target = np.asarray(target_rad, dtype=float).copy()
+        self._command = JointCommand(positions_rad=self.target)
+        self._started = False
 
-    def reset(self, target_rad: FloatArray) -> None:
-        """Set the posture to hold [rad], in joint order."""
-        target = np.asarray(target_rad, dtype=float)
-        if target.shape != (self.n_joints,):
-            raise SimulationError(f"posture must have {self.n_joints} angles, got {target.shape}")
-        self._target = target.copy()
+    def reset(self, sensors: Sensors) -> None:
+        """Check that the posture fits the robot that reports ``sensors``.
+
+        Raises:
+            SimulationError: If the posture has another number of angles than the robot joints.
+        """
+        n = sensors.joint_positions_rad.shape
+        if self.target.shape != n:
+            raise SimulationError(f"posture must have {n[0]} angles, got {self.target.shape}")
+        self._started = True
 
     def step(self, sensors: Sensors) -> JointCommand:
         """The command for this control period (the held posture)."""
-        if self._target is None:
+        if not self._started:
             raise SimulationError("PostureHoldController.step called before reset")
-        return JointCommand(positions_rad=self._target)
+        return self._command

@@ -22,26 +22,32 @@ class TrajectoryPlaybackController:
         trajectory: The angles to play back.
         joint_names: All joints of the robot, in command order.
         rest_rad: Angles of the other joints [rad].
+        start_time_s: Robot time at which the trajectory's first sample is played [s].
     """
 
     def __init__(
-        self, trajectory: JointTrajectory, joint_names: tuple[str, ...], rest_rad: FloatArray
+        self,
+        trajectory: JointTrajectory,
+        joint_names: tuple[str, ...],
+        rest_rad: FloatArray,
+        start_time_s: float = 0.0,
     ) -> None:
         self.trajectory = trajectory
         self.index = np.array([joint_names.index(n) for n in trajectory.joint_names])
         self.rest = np.asarray(rest_rad, dtype=float).copy()
-        self._start_s: float | None = None
+        self.start_time_s = start_time_s
+        self._offset_s: float | None = None
 
-    def reset(self, start_time_s: float = 0.0) -> None:
-        """Play the trajectory's first sample at ``start_time_s`` [s]."""
-        self._start_s = start_time_s - float(self.trajectory.times_s[0])
+    def reset(self, sensors: Sensors) -> None:
+        """Arm the playback: the first sample plays at ``start_time_s``."""
+        self._offset_s = self.start_time_s - float(self.trajectory.times_s[0])
 
     def step(self, sensors: Sensors) -> JointCommand:
         """The recorded angles at the current time."""
-        if self._start_s is None:
+        if self._offset_s is None:
             raise SimulationError("TrajectoryPlaybackController.step called before reset")
         times = self.trajectory.times_s
-        t = min(max(sensors.time_s - self._start_s, float(times[0])), float(times[-1]))
+        t = min(max(sensors.time_s - self._offset_s, float(times[0])), float(times[-1]))
         i = min(int(np.searchsorted(times, t, side="right")) - 1, times.size - 2)
         w = (t - float(times[i])) / float(times[i + 1] - times[i])
         samples = self.trajectory.positions_rad

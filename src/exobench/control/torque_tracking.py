@@ -30,6 +30,7 @@ from pydantic import Field
 from exobench.control.path_command import PathCommand
 from exobench.control.path_parameter import PathParameter
 from exobench.errors import SimulationError
+from exobench.estimation.assist_observer import AssistTorqueObserver
 from exobench.io.config_file import StrictConfig
 from exobench.motion.path_table import PathTable
 from exobench.robot.interface import JointCommand, Sensors
@@ -64,6 +65,9 @@ class TorqueTrackingController:
         joint_index: Index of the assisted joint in the joint vectors.
         period_s: Control period [s].
         config: Gains.
+        observer: An assist-torque observer it steps alongside, for the record only (the law
+            does not use it); None for none.
+        start_x: Where `reset` puts the robot on the path [-].
     """
 
     def __init__(
@@ -73,12 +77,16 @@ class TorqueTrackingController:
         joint_index: int,
         period_s: float,
         config: TorqueTrackingConfig | None = None,
+        observer: AssistTorqueObserver | None = None,
+        start_x: float = 0.0,
     ) -> None:
         self.command = command
         self.reference = reference
         self.joint_index = joint_index
         self.period_s = period_s
         self.config = config or TorqueTrackingConfig()
+        self.observer = observer
+        self.start_x = start_x
         trend = float(reference.values[-1, 0] - reference.values[0, 0])
         self._trend_sign = 1.0 if trend >= 0 else -1.0
         c = self.config
@@ -99,9 +107,19 @@ class TorqueTrackingController:
         """Its rate [1/s]."""
         return self.parameter.rate
 
-    def reset(self, x: float = 0.0) -> None:
-        """Start at ``x``, at rest."""
-        self.parameter.reset(x)
+    @property
+    def assist_estimate_Nm(self) -> float:
+        """The observer's ``τ̂_ast`` [N·m] (NaN without an observer)."""
+        return self.observer.estimate_Nm if self.observer is not None else math.nan
+
+    def reset(self, sensors: Sensors) -> None:
+        """Start at ``start_x`` at rest, the observer initialized from the current readings."""
+        self.parameter.reset(self.start_x)
+        if self.observer is not None:
+            j = self.joint_index
+            self.observer.reset(
+                self.x, float(sensors.joint_torques_Nm[j]), float(sensors.joint_velocities_rad_s[j])
+            )
         self._started = True
 
     def path_step(self, torque_Nm: float) -> float:
@@ -120,4 +138,7 @@ class TorqueTrackingController:
             raise SimulationError("TorqueTrackingController.step called before reset")
         torque = float(sensors.joint_torques_Nm[self.joint_index])
         x = self.parameter.advance(self.config.rate_per_s * self.path_step(torque))
+        if self.observer is not None:
+            velocity = float(sensors.joint_velocities_rad_s[self.joint_index])
+            self.observer.step(x, torque, velocity)
         return self.command.at(x)

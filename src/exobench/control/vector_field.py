@@ -40,6 +40,7 @@ class VectorFieldTracker:
         joint_index: Index of the assisted joint in the joint vectors.
         period_s: Control period [s].
         config: Rate shaping.
+        start_x: Where `reset` puts the robot on the path [-].
     """
 
     def __init__(
@@ -50,6 +51,7 @@ class VectorFieldTracker:
         joint_index: int,
         period_s: float,
         config: VectorFieldTrackerConfig | None = None,
+        start_x: float = 0.0,
     ) -> None:
         self.command = command
         self.field = field
@@ -57,6 +59,7 @@ class VectorFieldTracker:
         self.joint_index = joint_index
         self.period_s = period_s
         self.config = config or VectorFieldTrackerConfig()
+        self.start_x = start_x
         c = self.config
         self.parameter = PathParameter(period_s, c.smoothing, c.max_speed_per_s)
         self.assist_Nm = 0.0
@@ -72,9 +75,14 @@ class VectorFieldTracker:
         """Its rate [1/s]."""
         return self.parameter.rate
 
-    def reset(self, sensors: Sensors, x: float = 0.0) -> None:
-        """Start at ``x`` at rest, the observer initialized from the current readings."""
-        self.parameter.reset(x)
+    @property
+    def assist_estimate_Nm(self) -> float:
+        """The observer's ``τ̂_ast`` [N·m]."""
+        return self.assist_Nm
+
+    def reset(self, sensors: Sensors) -> None:
+        """Start at ``start_x`` at rest, the observer initialized from the current readings."""
+        self.parameter.reset(self.start_x)
         j = self.joint_index
         self.assist_Nm = self.observer.reset(
             self.x,

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from exobench.devices.base import SimulatedDevice
 from exobench.devices.config import (
     DEVICE_TYPES,
     DeviceConfig,
@@ -14,6 +13,7 @@ from exobench.devices.ideal_torque import IdealTorqueDevice
 from exobench.devices.passive_elastic import PassiveElasticDevice
 from exobench.devices.pneumatic_lumbar import PneumaticLumbarDevice
 from exobench.robot.model import RobotModel
+from exobench.sim.device import SimulatedDevice
 
 
 def build_device(robot: RobotModel, config: DeviceConfig) -> SimulatedDevice:

@@ -14,9 +14,10 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from exobench.devices.base import SimulatedDevice, to_pinocchio_generalized
 from exobench.devices.config import IdealTorqueConfig
+from exobench.devices.generalized_force import to_pinocchio_generalized
 from exobench.robot.model import RobotModel
+from exobench.sim.device import SimulatedDevice
 
 if TYPE_CHECKING:
     from exobench.sim.scene import Scene

@@ -23,8 +23,8 @@ import pinocchio as pin
 from numpy.typing import NDArray
 from scipy.optimize import minimize_scalar
 
-from exobench.devices.base import to_pinocchio_generalized
 from exobench.devices.config import LumbarFrameConfig
+from exobench.devices.generalized_force import to_pinocchio_generalized
 from exobench.robot.model import RobotModel
 
 if TYPE_CHECKING:

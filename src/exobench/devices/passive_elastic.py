@@ -8,10 +8,10 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from exobench.devices.base import SimulatedDevice
 from exobench.devices.config import PassiveElasticConfig
 from exobench.devices.lumbar_frame import SIDES, LumbarFrameMechanism
 from exobench.robot.model import RobotModel
+from exobench.sim.device import SimulatedDevice
 
 if TYPE_CHECKING:
     from exobench.sim.scene import Scene

@@ -15,12 +15,12 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from exobench.devices.base import SimulatedDevice
 from exobench.devices.config import PneumaticLumbarConfig
 from exobench.devices.lumbar_frame import SIDES, LumbarFrameMechanism
 from exobench.devices.mckibben import mckibben_force
 from exobench.devices.pressure import PressureDynamics
 from exobench.robot.model import RobotModel
+from exobench.sim.device import SimulatedDevice
 
 if TYPE_CHECKING:
     from exobench.sim.scene import Scene

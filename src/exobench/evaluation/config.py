@@ -7,15 +7,15 @@ from typing import Literal
 from pydantic import Field
 
 from exobench.devices import DeviceConfig
-from exobench.experiments.lift_run import (
+from exobench.experiments.lift_config import (
     ControllerConfig,
     LiftRunConfig,
     VectorFieldControllerConfig,
     default_lift_device,
 )
-from exobench.experiments.robot_config import RobotConfig
 from exobench.io.config_file import StrictConfig
 from exobench.motion.lift import LiftMotionConfig
+from exobench.robot.robot_config import RobotConfig
 from exobench.sim.config import SimConfig
 
 

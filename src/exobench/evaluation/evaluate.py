@@ -9,6 +9,7 @@ from typing import Any
 import yaml
 
 from exobench import __version__
+from exobench.evaluation.condition_facts import ConditionFacts
 from exobench.evaluation.config import EvaluationConfig
 from exobench.evaluation.indices import MOMENT_ARM_M, lumbar_indices
 from exobench.evaluation.metrics import ConditionTables, condition_metrics
@@ -26,7 +27,7 @@ def condition_robot(config: EvaluationConfig, load_kg: float) -> RobotModel:
 
 
 def analyse(
-    folder: Path, config: EvaluationConfig, facts: dict[str, dict[str, Any]]
+    folder: Path, config: EvaluationConfig, facts: dict[str, ConditionFacts]
 ) -> dict[str, Any]:
     """The summary of an evaluation from its condition folders and the facts of the runs."""
     summary: dict[str, Any] = {
@@ -43,12 +44,10 @@ def analyse(
         robot = condition_robot(config, condition.load_kg)
         summary["robot"] = robot.description.name
         tables = ConditionTables.read(folder / "conditions" / condition.name)
-        result = {
-            **facts[condition.name],
-            **condition_metrics(robot, tables, facts[condition.name]),
-        }
+        metrics = condition_metrics(robot, tables, facts[condition.name])
+        result = {**facts[condition.name].as_json(), **metrics.as_json()}
         result["indices"] = (
-            lumbar_indices(robot, tables, result["phases_s"]) if result["assist"] else None
+            lumbar_indices(robot, tables, metrics.phases_s) if metrics.assist else None
         )
         summary[condition.name] = result
         verdicts.append(f"{condition.name}: {result['verdict']}")
@@ -103,7 +102,7 @@ def run_evaluation(
         }
         summary = analyse(partial, config, facts)
         summary["wall_time_s"] = time.perf_counter() - start
-        simulated = sum(float(f["simulated_s"]) for f in facts.values())
+        simulated = sum(f.simulated_s for f in facts.values())
         summary["simulated_s"] = simulated
         summary["realtime_factor"] = simulated / summary["wall_time_s"]
         write_json(partial / "summary.json", summary)

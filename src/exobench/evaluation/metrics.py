@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from exobench.evaluation.condition_facts import ConditionFacts
 from exobench.io.timeseries import read_timeseries_csv
 from exobench.motion.phases import find_phases
 from exobench.robot.model import RobotModel
@@ -67,10 +68,79 @@ def _signed_peak(values: np.ndarray) -> float:
     return float(values[np.argmax(np.abs(values))]) if values.size else float("nan")
 
 
+@dataclass(frozen=True)
+class JointAssistStatistics:
+    """The assist at one joint over a window, and how far it is from the truth.
+
+    Attributes:
+        joint: The joint.
+        mean_Nm: Mean extracted assist [N·m].
+        peak_Nm: Extracted assist of largest magnitude, signed [N·m].
+        truth_mean_Nm: Mean of the device's true generalized force on the joint [N·m].
+        truth_peak_Nm: Its value of largest magnitude, signed [N·m].
+        truth_rms_error_Nm: RMS of extracted minus true [N·m].
+        truth_rms_error_pct: The same as % of the true peak (None where the device barely acts
+            on the joint: true peak ≤ 1 N·m).
+        truth_peak_error_pct: Difference of the peak magnitudes as % of the true peak (None
+            likewise).
+        with_device_mean_Nm: Mean motor torque in step 1 [N·m].
+        without_device_mean_Nm: Mean motor torque in step 2 [N·m].
+    """
+
+    joint: str
+    mean_Nm: float
+    peak_Nm: float
+    truth_mean_Nm: float
+    truth_peak_Nm: float
+    truth_rms_error_Nm: float
+    truth_rms_error_pct: float | None
+    truth_peak_error_pct: float | None
+    with_device_mean_Nm: float
+    without_device_mean_Nm: float
+
+
+@dataclass(frozen=True)
+class ConditionMetrics:
+    """Step 3's figures for one condition.
+
+    Attributes:
+        phases_s: Start and end of each phase found (lift, hold, lower) [s].
+        verdict: ``ok``, or why the assist figures are left out.
+        assist: Whole-motion statistics of the key joints (None unless the verdict is ``ok``).
+        per_phase: The same per phase.
+        replay_difference_rms_deg: RMS of step 2's angles minus step 1's [deg].
+        all_joints_peak_assist_Nm: Signed peak assist of every joint [N·m].
+    """
+
+    phases_s: dict[str, tuple[float, float]]
+    verdict: str
+    assist: dict[str, JointAssistStatistics] | None
+    per_phase: dict[str, dict[str, JointAssistStatistics]] | None = None
+    replay_difference_rms_deg: float | None = None
+    all_joints_peak_assist_Nm: dict[str, float] | None = None
+
+    def as_json(self) -> dict[str, Any]:
+        """The figures as ``summary.json`` holds them (no detail keys without a valid assist)."""
+        data = asdict(self)
+        if self.assist is None:
+            return {key: data[key] for key in ("phases_s", "verdict", "assist")}
+        return data
+
+
 def joint_statistics(
     tables: ConditionTables, joint: str, index: int, window: np.ndarray
-) -> dict[str, Any]:
-    """Mean and peak of the assist over a window, and its error against the truth."""
+) -> JointAssistStatistics:
+    """Mean and peak of the assist over a window, and its error against the truth.
+
+    Args:
+        tables: The condition's tables.
+        joint: The joint's name.
+        index: Its index in the joint vectors (column ``1 + index`` of assist and truth).
+        window: Which rows to use (boolean mask over the control periods).
+
+    Returns:
+        The statistics.
+    """
     assist = tables.assist[window, 1 + index]
     truth = tables.truth[window, 1 + index]
     peak_truth = float(np.abs(truth).max())
@@ -79,25 +149,25 @@ def joint_statistics(
     # A joint the device does not act on (the knees: its straps are above them) has no true
     # peak to take a percentage of; its error is reported in N·m only.
     relative = peak_truth > 1.0
-    return {
-        "joint": joint,
-        "mean_Nm": float(assist.mean()),
-        "peak_Nm": _signed_peak(assist),
-        "truth_mean_Nm": float(truth.mean()),
-        "truth_peak_Nm": _signed_peak(truth),
-        "truth_rms_error_Nm": rms_error,
-        "truth_rms_error_pct": 100.0 * rms_error / peak_truth if relative else None,
-        "truth_peak_error_pct": (
+    return JointAssistStatistics(
+        joint=joint,
+        mean_Nm=float(assist.mean()),
+        peak_Nm=_signed_peak(assist),
+        truth_mean_Nm=float(truth.mean()),
+        truth_peak_Nm=_signed_peak(truth),
+        truth_rms_error_Nm=rms_error,
+        truth_rms_error_pct=100.0 * rms_error / peak_truth if relative else None,
+        truth_peak_error_pct=(
             100.0 * abs(peak_assist - peak_truth) / peak_truth if relative else None
         ),
-        "with_device_mean_Nm": float(tables.torque(tables.with_device, joint)[window].mean()),
-        "without_device_mean_Nm": float(tables.torque(tables.without_device, joint)[window].mean()),
-    }
+        with_device_mean_Nm=float(tables.torque(tables.with_device, joint)[window].mean()),
+        without_device_mean_Nm=float(tables.torque(tables.without_device, joint)[window].mean()),
+    )
 
 
 def condition_metrics(
-    robot: RobotModel, tables: ConditionTables, facts: dict[str, Any]
-) -> dict[str, Any]:
+    robot: RobotModel, tables: ConditionTables, facts: ConditionFacts
+) -> ConditionMetrics:
     """Phases, per-phase and whole-motion assist for the key joints, accuracy, a verdict.
 
     The verdict is ``ok`` only if neither step fell, the robot lifted (left the start and
@@ -105,13 +175,12 @@ def condition_metrics(
     figures are left out rather than shown as if valid.
     """
     times, x = tables.controller[:, 0], tables.controller[:, 1]
-    phases = find_phases(times, x, float(facts["lift_end_x"]), facts.get("hold_end_x"))
-    result: dict[str, Any] = {"phases_s": phases}
-    problems = [f"step 1: robot fell ({facts['step1_fall']})"] if facts.get("step1_fall") else []
-    if facts.get("step2_fall"):
-        problems.append(f"step 2: robot fell ({facts['step2_fall']})")
+    phases = find_phases(times, x, facts.lift_end_x, facts.hold_end_x)
+    problems = [f"step 1: robot fell ({facts.step1_fall})"] if facts.step1_fall else []
+    if facts.step2_fall:
+        problems.append(f"step 2: robot fell ({facts.step2_fall})")
     if "lift" not in phases:
-        reached, needed = float(x.max()), float(facts["lift_end_x"])
+        reached, needed = float(x.max()), facts.lift_end_x
         problems.append(
             f"the device did not lift the robot (x reached {reached:.3f} of {needed:.3f})"
         )
@@ -124,16 +193,15 @@ def condition_metrics(
         window = np.zeros(sample_times.size, dtype=bool)
     if not np.all(np.isfinite(tables.assist)):
         problems.append("the extracted torques are not finite")
-    result["verdict"] = "ok" if not problems else "; ".join(problems)
+    verdict = "ok" if not problems else "; ".join(problems)
     if problems or not window.any():
-        result["assist"] = None
-        return result
+        return ConditionMetrics(phases, verdict, None)
     names = robot.joint_names
-    result["assist"] = {
+    assist = {
         key: joint_statistics(tables, joint, names.index(joint), window)
         for key, joint in key_joints(robot).items()
     }
-    result["per_phase"] = {
+    per_phase = {
         phase: {
             key: joint_statistics(
                 tables, joint, names.index(joint), (sample_times >= t0) & (sample_times <= t1)
@@ -146,8 +214,13 @@ def condition_metrics(
     # Residual: step 2 does not replay step 1 exactly (servo tracking under other loads).
     angle = [tables.sensor_columns.index(f"jointAngles_{n}_rad") for n in names]
     difference = tables.without_device[window][:, angle] - tables.with_device[window][:, angle]
-    result["replay_difference_rms_deg"] = float(np.degrees(np.sqrt(np.mean(difference**2))))
-    result["all_joints_peak_assist_Nm"] = {
-        name: _signed_peak(tables.assist[window, 1 + i]) for i, name in enumerate(names)
-    }
-    return result
+    return ConditionMetrics(
+        phases,
+        verdict,
+        assist,
+        per_phase,
+        replay_difference_rms_deg=float(np.degrees(np.sqrt(np.mean(difference**2)))),
+        all_joints_peak_assist_Nm={
+            name: _signed_peak(tables.assist[window, 1 + i]) for i, name in enumerate(names)
+        },
+    )

@@ -1,59 +1,88 @@
-"""The control loop of every simulated run: read sensors, step the controller, command."""
+"""The control loop of every run: read sensors, step the controller, command, record."""
 
 from __future__ import annotations
 
+import gc
 import time
-from collections.abc import Callable
-from typing import Protocol
+from collections.abc import Sequence
+from dataclasses import dataclass
 
-import numpy as np
-from numpy.typing import NDArray
+from threadpoolctl import threadpool_limits
 
+from exobench.control.controller import Controller
 from exobench.experiments.progress import progress_bar
-from exobench.experiments.sensor_table import sensor_row
-from exobench.robot.interface import JointCommand, Robot, Sensors
+from exobench.experiments.recorder import Recorder
+from exobench.robot.interface import Robot
 
 
-class Controller(Protocol):
-    """Anything with ``step(sensors) -> command``."""
+@dataclass(frozen=True)
+class LoopTiming:
+    """How long a loop took.
 
-    def step(self, sensors: Sensors) -> JointCommand:
-        """The command for this control period."""
-        ...
+    Attributes:
+        wall_s: Wall time of the loop [s].
+        step_us: Duration of each ``controller.step`` [µs].
+    """
+
+    wall_s: float
+    step_us: tuple[float, ...]
 
 
 def run_control_loop(
     robot: Robot,
     controller: Controller,
     steps: int,
-    label: str,
+    recorders: Sequence[Recorder] = (),
+    label: str = "run",
     show_progress: bool = True,
-    after_step: Callable[[int], None] | None = None,
-) -> tuple[NDArray[np.float64], float]:
-    """Run ``steps`` control periods and record every sensor reading.
+) -> LoopTiming:
+    """Reset the controller on the first reading, then run ``steps`` control periods.
+
+    Each period: the controller steps on the latest reading, the recorders see it, the robot
+    carries out the command for one period, the recorders see the new reading. The robot is read
+    once per period (plus once at the start), so a noisy sensor draws one sample per reading.
 
     Args:
         robot: The robot (simulated or not).
         controller: The controller.
         steps: Number of control periods.
+        recorders: What to record (see `Recorder`).
         label: Label of the progress bar.
         show_progress: Show the progress bar.
-        after_step: Called with the step index after each command (e.g. to keep postures).
 
     Returns:
-        The readings (``steps + 1`` rows of `sensor_columns`, the last one after the last
-        command) and the wall time of the loop [s].
+        The loop's timing.
     """
-    rows = []
+    sensors = robot.read()
+    controller.reset(sensors)
+    for recorder in recorders:
+        recorder.start(sensors, controller)
+    step_us: list[float] = []
+    # As a real-time loop would: no collector pauses inside the control steps, and no OpenMP
+    # thread team (pykdtree's) waking up for single-point queries, which costs milliseconds
+    # now and then on a busy machine.
+    gc.collect()
+    gc.freeze()
     start = time.perf_counter()
-    with progress_bar(label, steps, enabled=show_progress) as advance:
-        for k in range(steps):
-            sensors = robot.read()
-            rows.append(sensor_row(sensors))
-            robot.command(controller.step(sensors))
-            if after_step is not None:
-                after_step(k)
-            advance()
+    try:
+        with (
+            threadpool_limits(limits=1, user_api="openmp"),
+            progress_bar(label, steps, enabled=show_progress) as advance,
+        ):
+            for k in range(steps):
+                tick = time.perf_counter()
+                command = controller.step(sensors)
+                step_us.append((time.perf_counter() - tick) * 1e6)
+                for recorder in recorders:
+                    recorder.after_step(k, sensors, controller)
+                robot.command(command)
+                sensors = robot.read()
+                for recorder in recorders:
+                    recorder.after_command(k, sensors, controller)
+                advance()
+    finally:
+        gc.unfreeze()
     wall_s = time.perf_counter() - start
-    rows.append(sensor_row(robot.read()))
-    return np.vstack(rows), wall_s
+    for recorder in recorders:
+        recorder.finish(sensors, controller)
+    return LoopTiming(wall_s, tuple(step_us))

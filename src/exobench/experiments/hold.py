@@ -14,24 +14,21 @@ from typing import Any
 import numpy as np
 from pydantic import Field
 
-from exobench.control.posture_hold import PostureHoldController
-from exobench.devices import DeviceConfig, PneumaticLumbarConfig, build_device
+from exobench.devices import DeviceConfig, PneumaticLumbarConfig
 from exobench.devices.config import IdealTorqueConfig
 from exobench.devices.schedule import SwitchEvent, SwitchSchedule
-from exobench.experiments.control_loop import run_control_loop
-from exobench.experiments.posture_config import PostureConfig
-from exobench.experiments.robot_config import RobotConfig
-from exobench.experiments.run_outputs import record_snapshot, write_run_tables
+from exobench.experiments.posture_recorder import PostureRecorder
+from exobench.experiments.run_outputs import loop_figures, record_snapshot, write_scenario_run
+from exobench.experiments.scenario import FixedPlan, Scenario, hold_posture, run_scenario
 from exobench.experiments.sensor_table import sensor_columns
 from exobench.experiments.stand import GRAVITY_M_S2
 from exobench.io.config_file import StrictConfig
 from exobench.io.run_directory import run_directory, write_json
-from exobench.io.timeseries import write_timeseries_csv
 from exobench.robot.model import RobotModel
+from exobench.robot.posture import PostureConfig
+from exobench.robot.robot_config import RobotConfig
 from exobench.sim.config import SimConfig
 from exobench.sim.fall_detection import detect_fall
-from exobench.sim.plant import MujocoPlant
-from exobench.sim.scene import build_scene
 from exobench.sim.snapshot import render_snapshot, scene_xml
 
 SETTLE_WINDOW_S = 1.0
@@ -122,6 +119,18 @@ def _window_mean(times: np.ndarray, values: np.ndarray, window: tuple[float, flo
     return float(values[mask].mean())
 
 
+def hold_scenario(config: HoldConfig) -> Scenario[FixedPlan]:
+    """The scenario of a hold run: the loaded robot wearing the device holds a posture."""
+    return Scenario.assemble(
+        config.robot,
+        config.sim,
+        config.load_kg_per_wrist,
+        config.device,
+        config.duration_s,
+        lambda robot: hold_posture(config.posture.solve(robot)),
+    )
+
+
 def run_hold(
     config: HoldConfig, out: Path, *, overwrite: bool = False, show_progress: bool = True
 ) -> dict[str, Any]:
@@ -136,44 +145,31 @@ def run_hold(
     Returns:
         The summary (also written as ``summary.json``).
     """
-    robot = config.robot.load(config.sim.fixed_base, config.load_kg_per_wrist)
-    devices = [build_device(robot, config.device)] if config.device is not None else []
+    scenario = hold_scenario(config)
+    robot = scenario.robot
     with run_directory(out, overwrite) as partial:
-        scene = build_scene(robot, config.sim, devices)
-        posture = config.posture.solve(robot)
-        plant = MujocoPlant(scene, posture.q)
-        controller = PostureHoldController(robot.n_joints)
-        controller.reset(posture.joint_positions)
-        schedule = device_schedule(config.device)
-        on_window, _ = settle_windows(schedule, config.duration_s)
-        steps = round(config.duration_s / config.sim.control_period_s)
+        # The snapshot shows the device at work: the end of the settled-on window.
+        on_window, _ = settle_windows(device_schedule(config.device), config.duration_s)
         show_at = on_window[1] if on_window else config.duration_s
-        first = min(steps, round(show_at / config.sim.control_period_s))
-        head, wall_a = run_control_loop(plant, controller, first, "sim hold", show_progress)
-        shown_qpos = plant.data.qpos.copy()
-        tail, wall_b = run_control_loop(plant, controller, steps - first, "sim hold", show_progress)
-        series = np.vstack([head[:-1], tail])
-        truth = plant.truth.as_array()
-        device_truth = plant.device_truth.as_array()
-
-        summary = hold_summary(
-            robot, config, series, truth, plant.device_truth.columns, device_truth
+        shown_step = min(scenario.steps, round(show_at / config.sim.control_period_s)) - 1
+        plant = scenario.build_plant()
+        shown = PostureRecorder(plant, lambda k: k == shown_step)
+        run = run_scenario(
+            scenario, (shown,), plant=plant, label="sim hold", show_progress=show_progress
         )
-        summary["mujoco_warnings"] = plant.warning_count()
-        summary["wall_time_s"] = wall_a + wall_b
-        summary["realtime_factor"] = config.duration_s / (wall_a + wall_b)
-        write_run_tables(partial, config, robot, series, truth)
-        if devices:
-            write_timeseries_csv(
-                partial / "device_truth.csv", plant.device_truth.columns, device_truth
-            )
+        summary = hold_summary(
+            robot, config, run.series, run.truth, run.device_columns, run.device_truth
+        )
+        summary |= loop_figures(run, config.duration_s)
+        write_scenario_run(partial, config, robot, run)
         plot_hold(
-            partial / "hold.png", robot, config, series, plant.device_truth.columns, device_truth
+            partial / "hold.png", robot, config, run.series, run.device_columns, run.device_truth
         )
         if config.snapshot:
+            shown_qpos = shown.postures[0].qpos if shown.postures else plant.data.qpos
             # From behind and to the left, where the back frame and the muscles show.
             shot = render_snapshot(
-                scene_xml(scene.spec),
+                scene_xml(plant.scene.spec),
                 shown_qpos,
                 partial / "snapshot.png",
                 azimuth_deg=45.0,

@@ -1,4 +1,4 @@
-"""What every simulated run writes: resolved config, sensor and truth tables, snapshot verdict."""
+"""What every simulated run writes and reports: config, tables, common figures, snapshot verdict."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 from pydantic import BaseModel
 
+from exobench.experiments.scenario import ScenarioRun
 from exobench.experiments.sensor_table import sensor_columns
 from exobench.io.run_directory import write_resolved_config
 from exobench.io.timeseries import write_timeseries_csv
@@ -23,6 +24,24 @@ def write_run_tables(
     write_resolved_config(folder / "config.yaml", config)
     write_timeseries_csv(folder / "timeseries.csv", sensor_columns(robot), series)
     write_timeseries_csv(folder / "truth.csv", TRUTH_COLUMNS, truth)
+
+
+def write_scenario_run(
+    folder: Path, config: BaseModel, robot: RobotModel, run: ScenarioRun
+) -> None:
+    """`write_run_tables`, and ``device_truth.csv`` when the robot wore a device."""
+    write_run_tables(folder, config, robot, run.series, run.truth)
+    if run.plant.scene.devices:
+        write_timeseries_csv(folder / "device_truth.csv", run.device_columns, run.device_truth)
+
+
+def loop_figures(run: ScenarioRun, duration_s: float) -> dict[str, Any]:
+    """MuJoCo's warnings, the loop's wall time and its real-time factor."""
+    return {
+        "mujoco_warnings": run.plant.warning_count(),
+        "wall_time_s": run.timing.wall_s,
+        "realtime_factor": duration_s / run.timing.wall_s,
+    }
 
 
 def record_snapshot(summary: dict[str, Any], shot: SnapshotResult) -> None:

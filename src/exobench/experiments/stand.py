@@ -8,20 +8,17 @@ from typing import Any
 import numpy as np
 from pydantic import Field
 
-from exobench.control.posture_hold import PostureHoldController
-from exobench.experiments.control_loop import run_control_loop
-from exobench.experiments.robot_config import RobotConfig
-from exobench.experiments.run_outputs import record_snapshot, write_run_tables
+from exobench.experiments.run_outputs import record_snapshot, write_scenario_run
+from exobench.experiments.scenario import FixedPlan, Scenario, hold_posture, run_scenario
 from exobench.experiments.sensor_table import sensor_columns
 from exobench.io.config_file import StrictConfig
 from exobench.io.run_directory import run_directory, write_json
 from exobench.robot.model import RobotModel
+from exobench.robot.robot_config import RobotConfig
 from exobench.robot.standing_posture import solve_standing_posture
 from exobench.sim.config import SimConfig
 from exobench.sim.fall_detection import detect_fall
 from exobench.sim.ground_truth import TRUTH_COLUMNS
-from exobench.sim.plant import MujocoPlant
-from exobench.sim.scene import build_scene
 from exobench.sim.snapshot import render_snapshot, scene_xml
 
 GRAVITY_M_S2 = 9.81
@@ -45,6 +42,18 @@ class StandConfig(StrictConfig):
     snapshot: bool = True
 
 
+def stand_scenario(config: StandConfig) -> Scenario[FixedPlan]:
+    """The scenario of a standing run: the loaded robot holds its standing posture."""
+    return Scenario.assemble(
+        config.robot,
+        config.sim,
+        config.load_kg_per_wrist,
+        None,
+        config.duration_s,
+        lambda robot: hold_posture(solve_standing_posture(robot, config.robot.knee_bend_rad)),
+    )
+
+
 def run_stand(
     config: StandConfig, out: Path, *, overwrite: bool = False, show_progress: bool = True
 ) -> dict[str, Any]:
@@ -59,23 +68,18 @@ def run_stand(
     Returns:
         The summary (also written as ``summary.json``).
     """
-    robot = config.robot.load(config.sim.fixed_base, config.load_kg_per_wrist)
+    scenario = stand_scenario(config)
+    robot = scenario.robot
     with run_directory(out, overwrite) as partial:
-        scene = build_scene(robot, config.sim)
-        posture = solve_standing_posture(robot, config.robot.knee_bend_rad)
-        plant = MujocoPlant(scene, posture.q)
-        controller = PostureHoldController(robot.n_joints)
-        controller.reset(posture.joint_positions)
-        steps = round(config.duration_s / config.sim.control_period_s)
-        series, wall_s = run_control_loop(plant, controller, steps, "sim stand", show_progress)
-        truth = plant.truth.as_array()
-
-        summary = stand_summary(robot, series, truth, wall_s, config)
-        summary["mujoco_warnings"] = plant.warning_count()
-        write_run_tables(partial, config, robot, series, truth)
-        plot_stand(partial / "stand.png", robot, series, truth)
+        run = run_scenario(scenario, label="sim stand", show_progress=show_progress)
+        summary = stand_summary(robot, run.series, run.truth, run.timing.wall_s, config)
+        summary["mujoco_warnings"] = run.plant.warning_count()
+        write_scenario_run(partial, config, robot, run)
+        plot_stand(partial / "stand.png", robot, run.series, run.truth)
         if config.snapshot:
-            shot = render_snapshot(scene_xml(scene.spec), plant.data.qpos, partial / "snapshot.png")
+            shot = render_snapshot(
+                scene_xml(run.plant.scene.spec), run.plant.data.qpos, partial / "snapshot.png"
+            )
             record_snapshot(summary, shot)
         write_json(partial / "summary.json", summary)
     return summary

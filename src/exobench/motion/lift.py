@@ -20,12 +20,12 @@ import numpy as np
 from pydantic import Field
 
 from exobench.errors import ExobenchError
-from exobench.experiments.posture_config import PostureConfig
+from exobench.io.cache import cache_dir
 from exobench.io.config_file import StrictConfig
 from exobench.motion.trajectory import JointTrajectory
 from exobench.robot.dynamics import center_of_mass, frame_placement
 from exobench.robot.model import RobotModel
-from exobench.sim.mesh_cache import cache_dir
+from exobench.robot.posture import PostureConfig
 
 
 class MotionError(ExobenchError):
@@ -167,7 +167,8 @@ def lift_trajectory(robot: RobotModel, config: LiftMotionConfig | None = None) -
     """The lift for ``robot``, from the cache when it was solved before.
 
     Cached in exobench's cache folder under a hash of the config and the robot (URDF, point
-    masses), as a trajectory file.
+    masses), as a trajectory file; the trajectory returned is always the file's, so a cold and
+    a warm cache give the same numbers.
     """
     config = config or LiftMotionConfig()
     key = json.dumps(
@@ -182,21 +183,21 @@ def lift_trajectory(robot: RobotModel, config: LiftMotionConfig | None = None) -
     digest = hashlib.sha256(key.encode()).hexdigest()[:20]
     path = cache_dir() / "motions" / f"lift-{digest}.csv"
     phases_path = path.with_suffix(".phases.json")
-    if path.is_file() and phases_path.is_file():
-        loaded = JointTrajectory.load(path)
-        phases = tuple(
-            (str(name), float(t0), float(t1))
-            for name, t0, t1 in json.loads(phases_path.read_text())
-        )
-        return JointTrajectory(loaded.times_s, loaded.joint_names, loaded.positions_rad, phases)
-    trajectory = solve_lift(robot, config)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".csv.tmp")
-    os.close(fd)
-    trajectory.save(Path(tmp))
-    phases_path.write_text(json.dumps(trajectory.phases))
-    os.replace(tmp, path)
-    return trajectory
+    if not (path.is_file() and phases_path.is_file()):
+        trajectory = solve_lift(robot, config)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".csv.tmp")
+        os.close(fd)
+        trajectory.save(Path(tmp))
+        phases_path.write_text(json.dumps(trajectory.phases))
+        os.replace(tmp, path)
+    # Always the trajectory as read back from the file: the file's decimals are what every
+    # later run gets, so the run that solved the lift gives the same numbers as those after it.
+    loaded = JointTrajectory.load(path)
+    phases = tuple(
+        (str(name), float(t0), float(t1)) for name, t0, t1 in json.loads(phases_path.read_text())
+    )
+    return JointTrajectory(loaded.times_s, loaded.joint_names, loaded.positions_rad, phases)
 
 
 __all__ = ["LiftMotionConfig", "MotionError", "lift_trajectory", "solve_lift"]

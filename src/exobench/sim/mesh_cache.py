@@ -1,8 +1,8 @@
 """Mesh conversion for MuJoCo: COLLADA (.dae) and other formats to binary STL, cached on disk.
 
-MuJoCo reads STL, OBJ and MSH only. Converted meshes are cached outside the source tree, in
-``$EXOBENCH_CACHE_DIR`` or ``$XDG_CACHE_HOME/exobench`` (default ``~/.cache/exobench``), keyed by
-the SHA-256 of the source file so that an edited mesh is converted again.
+MuJoCo reads STL, OBJ and MSH only. Converted meshes are cached in exobench's cache folder
+(`exobench.io.cache.cache_dir`), keyed by the SHA-256 of the source file so that an edited mesh is
+converted again.
 """
 
 from __future__ import annotations
@@ -16,17 +16,9 @@ from typing import cast
 import trimesh
 
 from exobench.errors import MeshNotFoundError, RobotModelError
+from exobench.io.cache import cache_dir
 
 MUJOCO_MESH_SUFFIXES = (".stl", ".obj", ".msh")
-
-
-def cache_dir() -> Path:
-    """The folder holding exobench's cached files (created on demand)."""
-    if "EXOBENCH_CACHE_DIR" in os.environ:
-        root = Path(os.environ["EXOBENCH_CACHE_DIR"])
-    else:
-        root = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "exobench"
-    return root
 
 
 def mujoco_mesh(source: Path) -> Path:

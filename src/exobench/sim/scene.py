@@ -16,11 +16,11 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from exobench.devices.base import SimulatedDevice
 from exobench.errors import SimulationError, UnknownFrameError, UnknownJointError, format_choices
 from exobench.robot.model import RobotModel
 from exobench.robot.urdf import parse_urdf
 from exobench.sim.config import ServoGains, SimConfig
+from exobench.sim.device import SimulatedDevice
 from exobench.sim.mesh_cache import mujoco_mesh
 
 IntArray = NDArray[np.int64]

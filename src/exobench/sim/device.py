@@ -1,4 +1,4 @@
-"""What every simulated device does in the MuJoCo world, and the generalized-force bookkeeping.
+"""What `sim/` requires of a device the simulated robot wears (implemented in `exobench.devices`).
 
 A device is configured, never known to the controllers. In the scene it may add bodies, joints
 and sites; every physics step (between ``mj_step1`` and ``mj_step2``) it computes and applies its
@@ -31,31 +31,6 @@ def robot_force_columns(robot: RobotModel, prefix: str) -> list[str]:
         columns += [f"{prefix}_base_m{a}_Nm" for a in "xyz"]
     columns += [f"{prefix}_{name}_Nm" for name in robot.joint_names]
     return columns
-
-
-def to_pinocchio_generalized(scene: Scene, qfrc: FloatArray, qpos: FloatArray) -> FloatArray:
-    """The robot's part of a MuJoCo generalized force, in Pinocchio's convention.
-
-    MuJoCo's free joint takes a force in world axes and a moment in body axes; Pinocchio's
-    free-flyer takes both in body axes. Joint rows are reordered to `RobotModel.joint_names`.
-
-    Args:
-        scene: The scene (for the index maps).
-        qfrc: A MuJoCo generalized force (size ``nv`` of the scene).
-        qpos: The MuJoCo configuration it was computed at.
-
-    Returns:
-        The generalized force on the robot (size ``nv`` of the robot model).
-    """
-    robot = scene.robot
-    tau = np.zeros(robot.nv)
-    if scene.free_joint:
-        rotation = np.zeros(9)
-        mujoco.mju_quat2Mat(rotation, qpos[3:7])
-        tau[0:3] = rotation.reshape(3, 3).T.dot(qfrc[0:3])
-        tau[3:6] = qfrc[3:6]
-    tau[robot.base_dofs :] = qfrc[scene.dof_index]
-    return tau
 
 
 class SimulatedDevice(ABC):

@@ -1,0 +1,60 @@
+"""`ConditionFacts`: what running one condition's steps 1 and 2 established, for the metrics."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any
+
+
+@dataclass(frozen=True)
+class StripOutcome:
+    """The rendered strip of step 1's postures.
+
+    Attributes:
+        strip: The picture's file name, or None when it could not be rendered.
+        strip_skipped: Why it was not rendered (None when it was).
+    """
+
+    strip: str | None
+    strip_skipped: str | None
+
+
+@dataclass(frozen=True)
+class ConditionFacts:
+    """Facts of one condition's runs.
+
+    Attributes:
+        step1_fall: How and when the robot fell in step 1 (None: it did not).
+        step2_fall: The same for step 2.
+        mujoco_warnings: MuJoCo warnings in both steps.
+        wall_time_s: Wall time of both loops [s].
+        simulated_s: Simulated time of both steps [s].
+        lift_end_x: Path parameter at the end of the lift [-].
+        hold_end_x: Path parameter at the end of the hold (None: no hold) [-].
+        waist_joint: The assisted joint.
+        controller: The tracker of step 1.
+        load_kg_per_wrist: Mass at each wrist [kg].
+        target_pressure_MPa: The device's regulated pressure (None: not pneumatic) [MPa].
+        rendered: The strip, when rendering was asked for (None: it was not).
+    """
+
+    step1_fall: str | None
+    step2_fall: str | None
+    mujoco_warnings: int
+    wall_time_s: float
+    simulated_s: float
+    lift_end_x: float
+    hold_end_x: float | None
+    waist_joint: str
+    controller: str
+    load_kg_per_wrist: float
+    target_pressure_MPa: float | None
+    rendered: StripOutcome | None = None
+
+    def as_json(self) -> dict[str, Any]:
+        """The facts as ``summary.json`` holds them (the strip's keys only when rendered)."""
+        data = asdict(self)
+        rendered = data.pop("rendered")
+        if rendered is not None:
+            data |= rendered
+        return data

@@ -1,0 +1,98 @@
+"""`LiftSetup`: the controller side of a lift run (path, references, tracker) from its config."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from exobench.control.path_command import PathCommand
+from exobench.control.torque_tracking import TorqueTrackingController
+from exobench.control.vector_field import VectorFieldTracker
+from exobench.errors import RobotModelError
+from exobench.estimation.assist_observer import AssistTorqueObserver
+from exobench.experiments.lift_config import LiftRunConfig, VectorFieldControllerConfig
+from exobench.motion.lift import lift_trajectory
+from exobench.motion.path import JointPath
+from exobench.motion.reference import (
+    inverse_dynamics_reference,
+    joint_inertia_along_path,
+    pendulum_reference,
+)
+from exobench.motion.trajectory import JointTrajectory
+from exobench.motion.vector_field import VectorField
+from exobench.robot.model import RobotModel
+
+
+class LiftSetup:
+    """The controller side of a run, built from the config: path, references, controller.
+
+    A `ControlPlan` (``initial_q``, ``controller``) for `Scenario`: the robot starts in the
+    motion's bent posture, at ``x = 0``.
+
+    Args:
+        robot: The robot model (loads included).
+        config: The scenario.
+    """
+
+    def __init__(self, robot: RobotModel, config: LiftRunConfig) -> None:
+        self.robot = robot
+        joint = robot.description.waist_pitch_joint
+        if joint is None:
+            raise RobotModelError(f"{robot.description.name} names no waist pitch joint")
+        self.joint = joint
+        self.joint_index = robot.joint_index(joint)
+        trajectory = lift_trajectory(robot, config.motion)
+        if config.controller.type == "torque-tracking":
+            trajectory = _phase(trajectory, "lift")
+        self.trajectory = trajectory
+        self.path = JointPath(trajectory)
+        if config.reference == "pendulum":
+            self.reference = pendulum_reference(robot, self.path, joint)
+        else:
+            self.reference = inverse_dynamics_reference(robot, self.path, (joint,))
+        inertia = joint_inertia_along_path(robot, self.path, joint)
+        self.start = config.motion.bent.solve(robot)
+        self.initial_q: NDArray[np.float64] = self.start.q
+        self.command = PathCommand(self.path, robot.joint_names, self.start.joint_positions)
+        period = config.sim.control_period_s
+        self.observer = AssistTorqueObserver(
+            self.reference,
+            inertia if config.observer.momentum else None,
+            config.observer.gain_per_s,
+            period,
+            config.observer.initialization,
+        )
+        lift_end = self.path.phases[0][2] if self.path.phases else 1.0
+        self.lift_end_x = float(lift_end)
+        self.field: VectorField | None = None
+        self.controller: VectorFieldTracker | TorqueTrackingController
+        if isinstance(config.controller, VectorFieldControllerConfig):
+            self.field = VectorField(
+                self.reference.x_grid, self.reference.values[:, 0], config.controller.field
+            )
+            self.controller = VectorFieldTracker(
+                self.command,
+                self.field,
+                self.observer,
+                self.joint_index,
+                period,
+                config.controller.tracker,
+            )
+        else:
+            self.controller = TorqueTrackingController(
+                self.command,
+                self.reference,
+                self.joint_index,
+                period,
+                config.controller.gains,
+                observer=self.observer,
+            )
+
+
+def _phase(trajectory: JointTrajectory, name: str) -> JointTrajectory:
+    """The part of a trajectory inside one of its phases."""
+    start, end = next((t0, t1) for n, t0, t1 in trajectory.phases if n == name)
+    keep = (trajectory.times_s >= start - 1e-9) & (trajectory.times_s <= end + 1e-9)
+    return JointTrajectory(
+        trajectory.times_s[keep], trajectory.joint_names, trajectory.positions_rad[keep]
+    )

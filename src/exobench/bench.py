@@ -19,7 +19,8 @@ from exobench.devices import PneumaticLumbarConfig
 from exobench.devices.schedule import parse_schedule
 from exobench.evaluation.config import EvaluationConfig
 from exobench.evaluation.evaluate import run_evaluation
-from exobench.experiments.hold import HoldConfig, run_hold
+from exobench.experiments.hold import run_hold
+from exobench.experiments.hold_config import HoldConfig
 from exobench.experiments.lift_config import LiftRunConfig
 from exobench.experiments.lift_run import run_lift
 from exobench.experiments.stand import StandConfig, run_stand
@@ -71,7 +72,7 @@ def stand_realtime_factor(duration_s: float = 10.0) -> float:
             Path(tmp) / "stand",
             show_progress=False,
         )
-    return float(summary["realtime_factor"])
+    return summary.loop.realtime_factor
 
 
 def hold_realtime_factor(duration_s: float = 6.0) -> float:
@@ -83,7 +84,7 @@ def hold_realtime_factor(duration_s: float = 6.0) -> float:
             snapshot=False,
         )
         summary = run_hold(config, Path(tmp) / "hold", show_progress=False)
-    return float(summary["realtime_factor"])
+    return summary.loop.realtime_factor
 
 
 def control_step_us(duration_s: float = 20.0) -> dict[str, float]:
@@ -98,9 +99,9 @@ def control_step_us(duration_s: float = 20.0) -> dict[str, float]:
             show_progress=False,
         )
     return {
-        "control_step_us_median": float(summary["control_step_us_median"]),
-        "control_step_us_p99": float(summary["control_step_us_p99"]),
-        "lift_run_realtime_factor": float(summary["realtime_factor"]),
+        "control_step_us_median": summary.control_step_us_median,
+        "control_step_us_p99": summary.control_step_us_p99,
+        "lift_run_realtime_factor": summary.loop.realtime_factor,
     }
 
 
@@ -127,8 +128,8 @@ def demo_timing() -> dict[str, float]:
     with tempfile.TemporaryDirectory(prefix="exobench-bench-") as tmp:
         summary = run_evaluation(EvaluationConfig(), Path(tmp) / "demo", show_progress=False)
     return {
-        "demo_wall_s": float(summary["wall_time_s"]),
-        "demo_realtime_factor": float(summary["realtime_factor"]),
+        "demo_wall_s": summary.wall_time_s,
+        "demo_realtime_factor": summary.realtime_factor,
     }
 
 

@@ -74,12 +74,13 @@ def _cmd_sim_stand(args: argparse.Namespace) -> int:
     check_new_run_directory(args.out, args.overwrite)
     summary = run_stand(config, args.out, overwrite=args.overwrite, show_progress=not args.quiet)
     keys = ("fell", "com_drift_m", "mujoco_warnings", "foot_force_weight_error_pct")
-    return _report_run(summary, keys, config.snapshot, args.out)
+    return _report_run(summary.as_json(), keys, config.snapshot, args.out)
 
 
 def _cmd_sim_hold(args: argparse.Namespace) -> int:
     from exobench.devices.schedule import parse_schedule
-    from exobench.experiments.hold import HoldConfig, run_hold
+    from exobench.experiments.hold import run_hold
+    from exobench.experiments.hold_config import HoldConfig
     from exobench.io.config_file import load_yaml_mapping, validate_config
     from exobench.io.run_directory import check_new_run_directory
 
@@ -116,7 +117,7 @@ def _cmd_sim_hold(args: argparse.Namespace) -> int:
     check_new_run_directory(args.out, args.overwrite)
     summary = run_hold(config, args.out, overwrite=args.overwrite, show_progress=not args.quiet)
     keys = ("fell", "waist_servo_torque_change_Nm", "device_waist_torque_truth_Nm")
-    return _report_run(summary, keys, config.snapshot, args.out)
+    return _report_run(summary.as_json(), keys, config.snapshot, args.out)
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
@@ -144,7 +145,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         "tracking_rms_deg",
         "observer_rms_error_pct",
     )
-    return _report_run(summary, keys, config.render, args.out)
+    return _report_run(summary.as_json(), keys, config.render, args.out)
 
 
 def _evaluate(config: Any, out: Path, args: argparse.Namespace) -> int:
@@ -153,17 +154,16 @@ def _evaluate(config: Any, out: Path, args: argparse.Namespace) -> int:
 
     check_new_run_directory(out, args.overwrite)
     summary = run_evaluation(config, out, overwrite=args.overwrite, show_progress=not args.quiet)
-    for name in summary["condition_names"]:
-        condition = summary[name]
-        waist = (condition.get("assist") or {}).get("waist")
-        line = f"{name}: verdict {condition['verdict']}"
+    for name, condition in summary.conditions.items():
+        waist = (condition.metrics.assist or {}).get("waist")
+        line = f"{name}: verdict {condition.verdict}"
         if waist:
             line += (
-                f"; waist assist mean {waist['mean_Nm']:.1f} N·m, peak {waist['peak_Nm']:.1f} N·m, "
-                f"error vs truth {waist['truth_rms_error_pct'] or float('nan'):.2f} % RMS"
+                f"; waist assist mean {waist.mean_Nm:.1f} N·m, peak {waist.peak_Nm:.1f} N·m, "
+                f"error vs truth {waist.truth_rms_error_pct or float('nan'):.2f} % RMS"
             )
         print(line)
-    wall, factor = summary["wall_time_s"], summary["realtime_factor"]
+    wall, factor = summary.wall_time_s, summary.realtime_factor
     print(f"wall time {wall:.0f} s (real-time factor {factor:.2f})")
     print(f"report: {out / 'report.html'}")
     return 0
@@ -205,7 +205,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
 def _cmd_config_schema(args: argparse.Namespace) -> int:
     from exobench.evaluation.config import EvaluationConfig
-    from exobench.experiments.hold import HoldConfig
+    from exobench.experiments.hold_config import HoldConfig
     from exobench.experiments.lift_config import LiftRunConfig
     from exobench.experiments.stand import StandConfig
     from exobench.io.config_file import StrictConfig
@@ -242,9 +242,9 @@ def _cmd_human_analyze(args: argparse.Namespace) -> int:
 
     check_new_run_directory(args.out, args.overwrite)
     session = load_session(args.session)
-    summary = analyze_session(session, args.session.parent, None if args.quiet else _say)
+    analysis = analyze_session(session, args.session.parent, None if args.quiet else _say)
     with run_directory(args.out, args.overwrite) as folder:
-        saved = write_analysis(folder, summary)
+        saved = write_analysis(folder, analysis)
     keys = ("gains", "gains_truth", "fit_r2", "own_torque_rms_error_pct", "assumption2_holds")
     print(json.dumps({k: saved.get(k) for k in keys}))
     for load, group in saved["per_load"].items():

@@ -13,6 +13,7 @@ from exobench.cli import main
 from exobench.evaluation import evaluate as evaluation
 from exobench.evaluation.config import ConditionConfig, EvaluationConfig
 from exobench.evaluation.evaluate import run_evaluation
+from tests.rendering import check_rendered
 
 REQUIRE_BROWSER_ENV = "EXOBENCH_REQUIRE_BROWSER"
 ARTIFACTS_ENV = "EXOBENCH_ARTIFACT_DIR"
@@ -63,7 +64,10 @@ def test_demo_gives_every_figure_for_both_loads(tmp_path):
 def test_report_opens_in_a_browser_with_every_figure(tmp_path):
     browser = _browser()
     out = tmp_path / "evaluation"
-    run_evaluation(_short(), out, show_progress=False)
+    summary = run_evaluation(_short(), out, show_progress=False)
+    strip = summary.conditions["4kg"].facts.rendered
+    assert strip is not None
+    check_rendered(out / "conditions" / "4kg" / "strip.png", strip.strip, strip.strip_skipped)
     report = out / "report.html"
     flags = [
         "--headless",
@@ -113,8 +117,11 @@ def test_a_device_too_weak_to_lift_gets_a_verdict_not_numbers(tmp_path):
     summary = run_evaluation(
         _short(conditions=weak, render=False), tmp_path / "e", show_progress=False
     )
-    assert "did not lift" in summary["6kg"]["verdict"] and summary["6kg"]["assist"] is None
-    assert summary["verdict"] != "ok"
+    weak_result = summary.conditions["6kg"]
+    assert "did not lift" in weak_result.verdict and weak_result.metrics.assist is None
+    assert weak_result.indices is None and summary.verdict != "ok"
+    on_disk = json.loads((tmp_path / "e" / "summary.json").read_text())
+    assert on_disk["6kg"]["assist"] is None and "per_phase" not in on_disk["6kg"]
     assert (tmp_path / "e" / "report.html").is_file()
 
 
@@ -126,7 +133,10 @@ def test_same_config_same_numbers(tmp_path):
     for name in ("with_device.csv", "without_device.csv", "assist.csv"):
         a = (tmp_path / "a" / "conditions" / "4kg" / name).read_bytes()
         assert a == (tmp_path / "b" / "conditions" / "4kg" / name).read_bytes()
-    assert first["4kg"]["verdict"] == second["4kg"]["verdict"]
+    assert first.as_json() | {"wall_time_s": 0, "realtime_factor": 0} == second.as_json() | {
+        "wall_time_s": 0,
+        "realtime_factor": 0,
+    }
 
 
 @pytest.mark.slow
@@ -140,9 +150,11 @@ def test_passive_device_evaluated_with_played_motion(tmp_path):
         render=False,
     )
     summary = run_evaluation(config, tmp_path / "e", show_progress=False)
-    waist = summary["noload"]["assist"]["waist"]
-    assert summary["noload"]["verdict"] == "ok"
-    assert waist["peak_Nm"] < -20.0 and waist["truth_rms_error_pct"] <= 5.0
+    result = summary.conditions["noload"]
+    assert result.verdict == "ok" and result.metrics.assist is not None
+    waist = result.metrics.assist["waist"]
+    assert waist.peak_Nm < -20.0
+    assert waist.truth_rms_error_pct is not None and waist.truth_rms_error_pct <= 5.0
 
 
 def test_an_interrupted_evaluation_leaves_nothing(tmp_path, monkeypatch):

@@ -5,8 +5,10 @@ import pytest
 from exobench.cli import main
 from exobench.devices.config import IdealTorqueConfig, TorquePoint
 from exobench.devices.schedule import parse_schedule
-from exobench.experiments.hold import HoldConfig, run_hold, settle_windows
-from tests.rendering import check_rendered
+from exobench.experiments.hold import run_hold
+from exobench.experiments.hold_config import HoldConfig
+from exobench.experiments.settle_windows import settle_windows
+from tests.rendering import check_snapshot
 
 
 def test_settle_windows():
@@ -48,7 +50,7 @@ def test_pneumatic_device_static_check_at_waist_and_hips(tmp_path):
     )
     for name in ("hold.png", "device_truth.csv", "timeseries.csv", "config.yaml"):
         assert (out / name).is_file()
-    check_rendered(out / "snapshot.png", summary)
+    check_snapshot(out / "snapshot.png", summary)
 
 
 def test_ideal_device_static_check(tmp_path):
@@ -59,11 +61,17 @@ def test_ideal_device_static_check(tmp_path):
     )
     config = HoldConfig(duration_s=8.0, device=IdealTorqueConfig(profile=profile), snapshot=False)
     summary = run_hold(config, tmp_path / "hold", show_progress=False)
-    assert summary["device_waist_torque_truth_Nm"] == pytest.approx(-30.0, abs=1e-6)
-    assert summary["waist_servo_torque_change_Nm"] == pytest.approx(30.0, rel=0.02)
+    waist = summary.joints["waist"]
+    assert waist.device_torque_truth_Nm == pytest.approx(-30.0, abs=1e-6)
+    assert waist.servo_torque_change_Nm == pytest.approx(30.0, rel=0.02)
     for side in ("right", "left"):
-        assert summary[f"device_hip_{side}_torque_truth_Nm"] == pytest.approx(15.0, abs=1e-6)
-        assert summary[f"hip_{side}_servo_torque_change_Nm"] == pytest.approx(-15.0, rel=0.02)
+        hip = summary.joints[f"hip_{side}"]
+        assert hip.device_torque_truth_Nm == pytest.approx(15.0, abs=1e-6)
+        assert hip.servo_torque_change_Nm == pytest.approx(-15.0, rel=0.02)
+    # The typed summary is what summary.json holds.
+    on_disk = json.loads((tmp_path / "hold" / "summary.json").read_text())
+    assert on_disk == json.loads(json.dumps(summary.as_json()))
+    assert on_disk["waist_servo_torque_change_Nm"] == waist.servo_torque_change_Nm
 
 
 def test_without_a_device_the_robot_holds_the_bent_posture(tmp_path):

@@ -7,7 +7,7 @@ import pytest
 from exobench.cli import main
 from exobench.experiments.lift_config import LiftRunConfig, TorqueTrackingControllerConfig
 from exobench.experiments.lift_run import run_lift
-from tests.rendering import check_rendered
+from tests.rendering import check_snapshot
 
 
 @pytest.mark.slow
@@ -25,7 +25,7 @@ def test_vector_field_reproduces_lift_hold_lower_with_the_device(tmp_path):
     assert s["lift_start_s"] > 2.0
     for name in ("run.png", "xtau.png", "controller.csv", "device_truth.csv", "motion.csv"):
         assert (out / name).is_file()
-    check_rendered(out / "strip.png", s)
+    check_snapshot(out / "strip.png", s)
 
 
 @pytest.mark.slow
@@ -34,10 +34,11 @@ def test_torque_tracking_lifts_to_the_top(tmp_path):
         duration_s=11.0, controller=TorqueTrackingControllerConfig(), render=False
     )
     s = run_lift(config, tmp_path / "run", show_progress=False)
-    assert s["fell"] is False
-    assert s["x_max"] == pytest.approx(1.0)
-    assert s["waist_torque_max_during_lift_Nm"] <= 0.10 * s["waist_torque_peak_without_device_Nm"]
-    assert s["tracking_rms_deg"] <= 1.0
+    assert s.fall.fell is False
+    assert s.x_max == pytest.approx(1.0)
+    assert s.waist_torque_max_during_lift_Nm is not None and s.tracking_rms_deg is not None
+    assert s.waist_torque_max_during_lift_Nm <= 0.10 * s.waist_torque_peak_without_device_Nm
+    assert s.tracking_rms_deg <= 1.0
 
 
 @pytest.mark.slow

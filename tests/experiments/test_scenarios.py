@@ -6,7 +6,8 @@ import pytest
 from exobench.control.controller import Controller, PathFollower
 from exobench.control.servo import TrajectoryPlaybackController
 from exobench.devices.config import IdealTorqueConfig, PassiveElasticConfig, TorquePoint
-from exobench.experiments.hold import HoldConfig, hold_scenario
+from exobench.experiments.hold import hold_scenario
+from exobench.experiments.hold_config import HoldConfig
 from exobench.experiments.lift_config import LiftRunConfig, TorqueTrackingControllerConfig
 from exobench.experiments.lift_run import lift_scenario
 from exobench.experiments.path_run import run_path_scenario

@@ -7,7 +7,7 @@ from exobench.cli import main
 from exobench.experiments.stand import StandConfig, run_stand
 from exobench.io.timeseries import read_timeseries_csv
 from exobench.sim.config import NoiseConfig, SimConfig
-from tests.rendering import check_rendered
+from tests.rendering import check_snapshot
 
 
 def test_short_stand_writes_a_complete_run_directory(tmp_path):
@@ -17,7 +17,8 @@ def test_short_stand_writes_a_complete_run_directory(tmp_path):
         assert (out / name).is_file(), name
     on_disk = json.loads((out / "summary.json").read_text())
     assert on_disk["fell"] is False and on_disk["mujoco_warnings"] == 0
-    assert on_disk == json.loads(json.dumps(summary))
+    assert on_disk == json.loads(json.dumps(summary.as_json()))
+    assert on_disk["com_drift_m"] == summary.com_drift_m and summary.fall.fell is False
     columns, values = read_timeseries_csv(out / "timeseries.csv")
     assert columns[0] == "time_s" and "jointTorques_WAIST_P_Nm" in columns
     assert values.shape == (201, len(columns))
@@ -92,4 +93,4 @@ def test_stands_for_30_s(tmp_path, load):
     assert summary["mujoco_warnings"] == 0
     assert summary["total_mass_kg"] == pytest.approx(62.4 + 2 * load)
     assert abs(summary["foot_force_weight_error_pct"]) < 1.0
-    check_rendered(out / "snapshot.png", summary)
+    check_snapshot(out / "snapshot.png", summary)

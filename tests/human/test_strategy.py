@@ -19,8 +19,7 @@ from exobench.human.synthetic import write_synthetic_session
 def analyzed(tmp_path_factory):
     root = tmp_path_factory.mktemp("session")
     write_synthetic_session(root)
-    summary = analyze_session(load_session(root / "session.yaml"), root)
-    summary.pop("_trials")
+    summary = analyze_session(load_session(root / "session.yaml"), root).summary
     return root, summary
 
 

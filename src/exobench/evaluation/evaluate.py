@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import time
 from pathlib import Path
-from typing import Any
 
 import yaml
 
 from exobench import __version__
 from exobench.evaluation.condition_facts import ConditionFacts
 from exobench.evaluation.config import EvaluationConfig
+from exobench.evaluation.evaluation_summary import ConditionResult, EvaluationSummary
 from exobench.evaluation.indices import MOMENT_ARM_M, lumbar_indices
 from exobench.evaluation.metrics import ConditionTables, condition_metrics
 from exobench.evaluation.protocol import run_condition
@@ -28,60 +28,54 @@ def condition_robot(config: EvaluationConfig, load_kg: float) -> RobotModel:
 
 def analyse(
     folder: Path, config: EvaluationConfig, facts: dict[str, ConditionFacts]
-) -> dict[str, Any]:
+) -> EvaluationSummary:
     """The summary of an evaluation from its condition folders and the facts of the runs."""
-    summary: dict[str, Any] = {
-        "exobench_version": __version__,
-        "robot": None,
-        "device": config.device.type,
-        "controller": config.controller.type,
-        "indices_label": INDICES_LABEL,
-        "moment_arm_m": MOMENT_ARM_M,
-        "condition_names": [c.name for c in config.conditions],
-    }
-    verdicts = []
+    conditions: dict[str, ConditionResult] = {}
+    robot_name = ""
     for condition in config.conditions:
         robot = condition_robot(config, condition.load_kg)
-        summary["robot"] = robot.description.name
+        robot_name = robot.description.name
         tables = ConditionTables.read(folder / "conditions" / condition.name)
         metrics = condition_metrics(robot, tables, facts[condition.name])
-        result = {**facts[condition.name].as_json(), **metrics.as_json()}
-        result["indices"] = (
-            lumbar_indices(robot, tables, metrics.phases_s) if metrics.assist else None
-        )
-        summary[condition.name] = result
-        verdicts.append(f"{condition.name}: {result['verdict']}")
-    ok = all(summary[c.name]["verdict"] == "ok" for c in config.conditions)
-    summary["verdict"] = "ok" if ok else "; ".join(v for v in verdicts if not v.endswith(": ok"))
-    return summary
+        indices = lumbar_indices(robot, tables, metrics.phases_s) if metrics.assist else None
+        conditions[condition.name] = ConditionResult(facts[condition.name], metrics, indices)
+    return EvaluationSummary(
+        exobench_version=__version__,
+        robot=robot_name,
+        device=config.device.type,
+        controller=config.controller.type,
+        indices_label=INDICES_LABEL,
+        moment_arm_m=MOMENT_ARM_M,
+        conditions=conditions,
+    )
 
 
-def write_performance_indicators(folder: Path, summary: dict[str, Any]) -> None:
+def write_performance_indicators(folder: Path, summary: EvaluationSummary) -> None:
     """Eurobench-style PI files (YAML ``type: scalar`` / ``vector``) for the headline figures."""
     pi = folder / "pi"
     pi.mkdir(exist_ok=True)
-    for name in summary["condition_names"]:
-        condition = summary[name]
-        if not condition.get("assist"):
+    for name, condition in summary.conditions.items():
+        assist, per_phase = condition.metrics.assist, condition.metrics.per_phase
+        if not assist or per_phase is None:
             continue
-        for joint, values in condition["assist"].items():
+        for joint, statistics in assist.items():
             for key in ("mean_Nm", "peak_Nm", "truth_rms_error_pct"):
-                if values[key] is None:
+                value = getattr(statistics, key)
+                if value is None:
                     continue
-                document = {"type": "scalar", "value": float(values[key])}
+                document = {"type": "scalar", "value": float(value)}
                 (pi / f"{name}_{joint}_assist_{key}.yaml").write_text(yaml.safe_dump(document))
-        phases = list(condition["per_phase"])
         document = {
             "type": "vector",
-            "label": [f"waist assist mean {p} [N·m]" for p in phases],
-            "value": [float(condition["per_phase"][p]["waist"]["mean_Nm"]) for p in phases],
+            "label": [f"waist assist mean {p} [N·m]" for p in per_phase],
+            "value": [float(per_phase[p]["waist"].mean_Nm) for p in per_phase],
         }
         (pi / f"{name}_waist_assist_mean_by_phase.yaml").write_text(yaml.safe_dump(document))
 
 
 def run_evaluation(
     config: EvaluationConfig, out: Path, *, overwrite: bool = False, show_progress: bool = True
-) -> dict[str, Any]:
+) -> EvaluationSummary:
     """Run the protocol for every condition and write the run directory and its report.
 
     Args:
@@ -100,12 +94,8 @@ def run_evaluation(
             c.name: run_condition(config, c, partial / "conditions" / c.name, show_progress)
             for c in config.conditions
         }
-        summary = analyse(partial, config, facts)
-        summary["wall_time_s"] = time.perf_counter() - start
-        simulated = sum(f.simulated_s for f in facts.values())
-        summary["simulated_s"] = simulated
-        summary["realtime_factor"] = simulated / summary["wall_time_s"]
-        write_json(partial / "summary.json", summary)
+        summary = analyse(partial, config, facts).timed(time.perf_counter() - start)
+        write_json(partial / "summary.json", summary.as_json())
         write_performance_indicators(partial, summary)
         build_report(partial, condition_robot(config, config.conditions[0].load_kg))
     return summary

@@ -12,6 +12,7 @@ the trunk link from vertical, computed from the recorded joint angles with the f
 
 from __future__ import annotations
 
+from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
@@ -50,9 +51,66 @@ def upper_body_weight_N(robot: RobotModel) -> float:
     return float(data.mass[model.getJointId(joint)]) * GRAVITY_M_S2
 
 
+@dataclass(frozen=True)
+class FlexionBin:
+    """The mean assist over a 10° bin of trunk flexion.
+
+    Attributes:
+        flexion_deg: The bin's centre [deg].
+        assist_Nm: Mean waist assist in it [N·m].
+        samples: Control periods in it.
+    """
+
+    flexion_deg: float
+    assist_Nm: float
+    samples: int
+
+
+@dataclass(frozen=True)
+class LumbarCompression:
+    """The lumbar compression estimate of a phase, without and with the device.
+
+    Attributes:
+        mean_without_N: Mean compression without the device [N].
+        mean_with_N: Mean compression with it [N].
+        reduction_pct: Reduction of the mean [%].
+        peak_without_N: Peak without the device [N].
+        peak_with_N: Peak with it [N].
+    """
+
+    mean_without_N: float
+    mean_with_N: float
+    reduction_pct: float
+    peak_without_N: float
+    peak_with_N: float
+
+
+@dataclass(frozen=True)
+class LumbarIndices:
+    """Standard-style indices of a lumbar device on the robot.
+
+    Attributes:
+        label: What they approximate.
+        moment_arm_m: The erector spinae's moment arm about L5/S1 [m].
+        upper_body_weight_N: Weight above the waist joint [N].
+        assist_vs_trunk_flexion: Mean assist per flexion bin, per phase (raising, ...).
+        lumbar_compression: Compression without and with the device, per phase.
+    """
+
+    label: str
+    moment_arm_m: float
+    upper_body_weight_N: float
+    assist_vs_trunk_flexion: dict[str, list[FlexionBin]]
+    lumbar_compression: dict[str, LumbarCompression]
+
+    def as_json(self) -> dict[str, Any]:
+        """As ``summary.json`` holds them."""
+        return asdict(self)
+
+
 def lumbar_indices(
     robot: RobotModel, tables: ConditionTables, phases: dict[str, tuple[float, float]]
-) -> dict[str, Any]:
+) -> LumbarIndices:
     """Assist against trunk flexion per phase and the lumbar compression reduction."""
     joint = robot.description.waist_pitch_joint or ""
     times = tables.assist[:, 0]
@@ -62,8 +120,8 @@ def lumbar_indices(
     without_device = tables.torque(tables.without_device, joint)
     weight = upper_body_weight_N(robot)
     names = {"lift": "raising", "hold": "holding", "lower": "lowering"}
-    by_angle: dict[str, list[dict[str, float]]] = {}
-    compression: dict[str, dict[str, float]] = {}
+    by_angle: dict[str, list[FlexionBin]] = {}
+    compression: dict[str, LumbarCompression] = {}
     for phase, (t0, t1) in phases.items():
         window = (times >= t0) & (times <= t1)
         if not window.any():
@@ -73,27 +131,23 @@ def lumbar_indices(
             inside = window & (flexion >= low) & (flexion < low + 10.0)
             if inside.sum() >= 3:
                 rows.append(
-                    {
-                        "flexion_deg": float(low + 5.0),
-                        "assist_Nm": float(assist[inside].mean()),
-                        "samples": int(inside.sum()),
-                    }
+                    FlexionBin(float(low + 5.0), float(assist[inside].mean()), int(inside.sum()))
                 )
         by_angle[names.get(phase, phase)] = rows
         cosine = np.cos(np.radians(flexion[window]))
         c_with = np.abs(with_device[window]) / MOMENT_ARM_M + weight * cosine
         c_without = np.abs(without_device[window]) / MOMENT_ARM_M + weight * cosine
-        compression[names.get(phase, phase)] = {
-            "mean_without_N": float(c_without.mean()),
-            "mean_with_N": float(c_with.mean()),
-            "reduction_pct": 100.0 * float((c_without.mean() - c_with.mean()) / c_without.mean()),
-            "peak_without_N": float(c_without.max()),
-            "peak_with_N": float(c_with.max()),
-        }
-    return {
-        "label": "approximations of JIS B 8456-1 and ISO 18646-4 (robot, not a standard dummy)",
-        "moment_arm_m": MOMENT_ARM_M,
-        "upper_body_weight_N": weight,
-        "assist_vs_trunk_flexion": by_angle,
-        "lumbar_compression": compression,
-    }
+        compression[names.get(phase, phase)] = LumbarCompression(
+            mean_without_N=float(c_without.mean()),
+            mean_with_N=float(c_with.mean()),
+            reduction_pct=100.0 * float((c_without.mean() - c_with.mean()) / c_without.mean()),
+            peak_without_N=float(c_without.max()),
+            peak_with_N=float(c_with.max()),
+        )
+    return LumbarIndices(
+        label="approximations of JIS B 8456-1 and ISO 18646-4 (robot, not a standard dummy)",
+        moment_arm_m=MOMENT_ARM_M,
+        upper_body_weight_N=weight,
+        assist_vs_trunk_flexion=by_angle,
+        lumbar_compression=compression,
+    )

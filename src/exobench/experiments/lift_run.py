@@ -7,19 +7,18 @@ world. The run records what the sensors reported, the controller's state (``x``,
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
-from typing import Any
-
-import numpy as np
 
 from exobench.experiments.lift_config import LiftRunConfig
 from exobench.experiments.lift_plots import plot_interaction_plane, plot_run
 from exobench.experiments.lift_setup import LiftSetup
-from exobench.experiments.lift_summary import lift_summary
+from exobench.experiments.lift_summary import LiftSummary, summarize_lift
 from exobench.experiments.path_run import PathRunRecording, run_path_scenario
 from exobench.experiments.path_state_recorder import CONTROLLER_COLUMNS
 from exobench.experiments.posture_strip import render_strip, strip_postures
-from exobench.experiments.run_outputs import loop_figures, record_snapshot, write_scenario_run
+from exobench.experiments.run_figures import SnapshotFigures
+from exobench.experiments.run_outputs import write_scenario_run
 from exobench.experiments.scenario import Scenario
 from exobench.io.run_directory import run_directory, write_json
 from exobench.io.timeseries import write_timeseries_csv
@@ -48,7 +47,7 @@ def simulate_lift(
 
 def run_lift(
     config: LiftRunConfig, out: Path, *, overwrite: bool = False, show_progress: bool = True
-) -> dict[str, Any]:
+) -> LiftSummary:
     """Run the scenario and write its run directory.
 
     Args:
@@ -65,20 +64,7 @@ def run_lift(
     with run_directory(out, overwrite) as partial:
         record = simulate_lift(scenario, show_progress)
         run, controller_log = record.run, record.controller_log
-        summary = lift_summary(
-            robot,
-            setup,
-            config,
-            run.series,
-            controller_log,
-            run.truth,
-            run.device_columns,
-            run.device_truth,
-        )
-        summary |= loop_figures(run, config.duration_s)
-        summary["control_step_us_median"] = float(np.median(run.timing.step_us))
-        summary["control_step_us_p99"] = float(np.percentile(run.timing.step_us, 99))
-
+        summary = summarize_lift(robot, setup, config, record)
         write_scenario_run(partial, config, robot, run)
         write_timeseries_csv(partial / "controller.csv", CONTROLLER_COLUMNS, controller_log)
         setup.trajectory.save(partial / "motion.csv")
@@ -87,7 +73,10 @@ def run_lift(
         if config.render:
             chosen = strip_postures(record.postures, setup.lift_end_x, setup.path)
             shot = render_strip(run.plant, chosen, partial / "strip.png")
-            record_snapshot(summary, shot)
-            summary["strip_times_s"] = [round(p.time_s, 2) for p in chosen]
-        write_json(partial / "summary.json", summary)
+            summary = replace(
+                summary,
+                snapshot=SnapshotFigures.of(shot),
+                strip_times_s=tuple(round(p.time_s, 2) for p in chosen),
+            )
+        write_json(partial / "summary.json", summary.as_json())
     return summary

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 from pydantic import BaseModel
@@ -14,7 +13,6 @@ from exobench.io.run_directory import write_resolved_config
 from exobench.io.timeseries import write_timeseries_csv
 from exobench.robot.model import RobotModel
 from exobench.sim.ground_truth import TRUTH_COLUMNS
-from exobench.sim.snapshot import SnapshotResult
 
 
 def write_run_tables(
@@ -33,20 +31,3 @@ def write_scenario_run(
     write_run_tables(folder, config, robot, run.series, run.truth)
     if run.plant.scene.devices:
         write_timeseries_csv(folder / "device_truth.csv", run.device_columns, run.device_truth)
-
-
-def loop_figures(run: ScenarioRun, duration_s: float) -> dict[str, Any]:
-    """MuJoCo's warnings, the loop's wall time and its real-time factor."""
-    return {
-        "mujoco_warnings": run.plant.warning_count(),
-        "wall_time_s": run.timing.wall_s,
-        "realtime_factor": duration_s / run.timing.wall_s,
-    }
-
-
-def record_snapshot(summary: dict[str, Any], shot: SnapshotResult) -> None:
-    """Say in the summary which picture was rendered, by which backend, or why none was."""
-    summary["snapshot"] = shot.path.name if shot.path else None
-    summary["snapshot_backend"] = shot.backend
-    if shot.path is None:
-        summary["snapshot_skipped"] = shot.reason

@@ -2,26 +2,25 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 from pydantic import Field
 
-from exobench.experiments.run_outputs import record_snapshot, write_scenario_run
+from exobench.experiments.run_figures import SnapshotFigures
+from exobench.experiments.run_outputs import write_scenario_run
 from exobench.experiments.scenario import FixedPlan, Scenario, hold_posture, run_scenario
 from exobench.experiments.sensor_table import sensor_columns
+from exobench.experiments.stand_summary import GRAVITY_M_S2, StandSummary, summarize_stand
 from exobench.io.config_file import StrictConfig
 from exobench.io.run_directory import run_directory, write_json
 from exobench.robot.model import RobotModel
 from exobench.robot.robot_config import RobotConfig
 from exobench.robot.standing_posture import solve_standing_posture
 from exobench.sim.config import SimConfig
-from exobench.sim.fall_detection import detect_fall
 from exobench.sim.ground_truth import TRUTH_COLUMNS
 from exobench.sim.snapshot import render_snapshot, scene_xml
-
-GRAVITY_M_S2 = 9.81
 
 
 class StandConfig(StrictConfig):
@@ -56,7 +55,7 @@ def stand_scenario(config: StandConfig) -> Scenario[FixedPlan]:
 
 def run_stand(
     config: StandConfig, out: Path, *, overwrite: bool = False, show_progress: bool = True
-) -> dict[str, Any]:
+) -> StandSummary:
     """Run the standing experiment and write its run directory.
 
     Args:
@@ -72,53 +71,16 @@ def run_stand(
     robot = scenario.robot
     with run_directory(out, overwrite) as partial:
         run = run_scenario(scenario, label="sim stand", show_progress=show_progress)
-        summary = stand_summary(robot, run.series, run.truth, run.timing.wall_s, config)
-        summary["mujoco_warnings"] = run.plant.warning_count()
+        summary = summarize_stand(robot, run, config.duration_s, config.load_kg_per_wrist)
         write_scenario_run(partial, config, robot, run)
         plot_stand(partial / "stand.png", robot, run.series, run.truth)
         if config.snapshot:
             shot = render_snapshot(
                 scene_xml(run.plant.scene.spec), run.plant.data.qpos, partial / "snapshot.png"
             )
-            record_snapshot(summary, shot)
-        write_json(partial / "summary.json", summary)
+            summary = replace(summary, snapshot=SnapshotFigures.of(shot))
+        write_json(partial / "summary.json", summary.as_json())
     return summary
-
-
-def stand_summary(
-    robot: RobotModel,
-    series: np.ndarray,
-    truth: np.ndarray,
-    wall_s: float,
-    config: StandConfig,
-) -> dict[str, Any]:
-    """The figures of a standing run."""
-    col = {name: i for i, name in enumerate(TRUTH_COLUMNS)}
-    com = truth[:, [col["com_x_m"], col["com_y_m"]]]
-    drift = np.linalg.norm(com - com[0], axis=1)
-    columns = sensor_columns(robot)
-    fz = [columns.index(f"{side}FootWrench_fz_N") for side in robot.soles]
-    last_second = series[:, 0] >= series[-1, 0] - 1.0
-    foot_load = float(series[last_second][:, fz].sum(axis=1).mean())
-    weight = robot.total_mass_kg * GRAVITY_M_S2
-    torques = series[:, [columns.index(f"jointTorques_{n}_Nm") for n in robot.joint_names]]
-    fall = detect_fall(truth)
-    return {
-        "robot": robot.description.name,
-        "duration_s": config.duration_s,
-        "load_kg_per_wrist": config.load_kg_per_wrist,
-        "total_mass_kg": robot.total_mass_kg,
-        "fell": fall.fell,
-        "fall_time_s": fall.time_s,
-        "fall_reason": fall.reason,
-        "com_drift_m": float(drift.max()),
-        "foot_force_sum_last_1s_N": foot_load,
-        "weight_N": weight,
-        "foot_force_weight_error_pct": 100.0 * (foot_load - weight) / weight,
-        "max_abs_joint_torque_Nm": float(np.abs(torques).max()),
-        "wall_time_s": wall_s,
-        "realtime_factor": config.duration_s / wall_s,
-    }
 
 
 def plot_stand(path: Path, robot: RobotModel, series: np.ndarray, truth: np.ndarray) -> None:

@@ -7,7 +7,8 @@ from typing import Any
 
 import numpy as np
 
-from exobench.human.analysis import TrialAnalysis
+from exobench.human.analysis import SessionAnalysis
+from exobench.human.trial_analysis import TrialAnalysis
 from exobench.io.run_directory import write_json
 from exobench.io.timeseries import write_timeseries_csv
 
@@ -108,9 +109,10 @@ def plot_load(
     plt.close(figure)
 
 
-def write_analysis(out: Path, summary: dict[str, Any]) -> dict[str, Any]:
-    """Write everything into `out`; returns the summary as saved (arrays removed)."""
-    trials: dict[str, tuple[TrialAnalysis, np.ndarray]] = summary.pop("_trials")
+def write_analysis(out: Path, analysis: SessionAnalysis) -> dict[str, Any]:
+    """Write everything into `out`; returns the summary as saved."""
+    summary = analysis.summary
+    trials = {name: (r, analysis.own_torque_Nm[name]) for name, r in analysis.trials.items()}
     (out / "trials").mkdir()
     (out / "figures").mkdir()
     for name, (result, own) in trials.items():

@@ -128,33 +128,8 @@ def _quat_wxyz(rotation: NDArray[np.float64]) -> list[float]:
     return [quat.w, quat.x, quat.y, quat.z]
 
 
-def build_scene(
-    robot: RobotModel,
-    config: SimConfig | None = None,
-    devices: tuple[SimulatedDevice, ...] | list[SimulatedDevice] = (),
-) -> Scene:
-    """Build and compile the MuJoCo scene of a robot.
-
-    Args:
-        robot: The robot model (its point masses become MuJoCo bodies).
-        config: The simulation config; defaults when omitted.
-        devices: Devices the robot wears; they add their bodies and are bound to the scene.
-
-    Returns:
-        The compiled scene.
-
-    Raises:
-        UnknownJointError: If the config names joints or groups the robot lacks.
-        SimulationError: If MuJoCo cannot compile the scene.
-    """
-    config = config or SimConfig()
-    if config.fixed_base != robot.fixed_base:
-        raise SimulationError(
-            "the robot model and the simulation disagree on the base "
-            f"(model fixed_base={robot.fixed_base}, sim fixed_base={config.fixed_base})",
-            hint="load the robot model with the same fixed_base as the sim config",
-        )
-    _check_names(robot, config)
+def _robot_spec(robot: RobotModel, config: SimConfig) -> tuple[mujoco.MjSpec, mujoco.MjsBody]:
+    """The robot's URDF as a MuJoCo spec: options, the free joint or the fixed base height."""
     try:
         spec = mujoco.MjSpec.from_string(_mujoco_urdf(robot))
     except ValueError as error:
@@ -175,7 +150,11 @@ def build_scene(
         base_body.pos = [0.0, 0.0, config.base_height_m]
     else:
         base_body.add_freejoint(name="base_free_joint")
+    return spec, base_body
 
+
+def _add_world(spec: mujoco.MjSpec, config: SimConfig) -> None:
+    """Floor, sky and lights; the robot's meshes made visual only (the soles carry contact)."""
     world = spec.worldbody
     checker = spec.add_texture(
         name="floor_checker",
@@ -213,6 +192,9 @@ def build_scene(
             geom.conaffinity = 0
             geom.group = 1
 
+
+def _add_soles(spec: mujoco.MjSpec, robot: RobotModel, config: SimConfig) -> None:
+    """A sole plate under each foot, carrying the ankle F/T sensor and the contact box."""
     sensor_roles = {"right": "right_ft_sensor", "left": "left_ft_sensor"}
     for side, sole in robot.soles.items():
         foot = spec.body(sole.link)
@@ -249,6 +231,9 @@ def build_scene(
             objname=f"{side}_ft_site",
         )
 
+
+def _add_point_masses(spec: mujoco.MjSpec, robot: RobotModel) -> None:
+    """The model's point masses (loads, a device's mass) as bodies on their links."""
     for mass in robot.point_masses:
         frame_name = robot.description.frames.get(mass.frame, mass.frame)
         parent = spec.body(frame_name)
@@ -273,6 +258,9 @@ def build_scene(
             mass=0.0,
         )
 
+
+def _add_imu(spec: mujoco.MjSpec, robot: RobotModel) -> None:
+    """The base gyro and accelerometer, where the description names their frames."""
     imu = {
         "imu_gyrometer": (mujoco.mjtSensor.mjSENS_GYRO, "base_gyro"),
         "imu_accelerometer": (mujoco.mjtSensor.mjSENS_ACCELEROMETER, "base_accelerometer"),
@@ -292,6 +280,15 @@ def build_scene(
             objname=f"{name}_site",
         )
 
+
+def _add_servos(
+    spec: mujoco.MjSpec, robot: RobotModel, config: SimConfig
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Joint dynamics, a torque motor and the encoder, velocity and torque sensors per joint.
+
+    Returns:
+        The servo gains ``kp`` [N·m/rad], ``kd`` [N·m·s/rad] and the effort limits [N·m].
+    """
     effort = robot.joint_effort_limits()
     kp = np.zeros(robot.n_joints)
     kd = np.zeros(robot.n_joints)
@@ -335,6 +332,42 @@ def build_scene(
             objname=f"{name}_servo",
         )
 
+    return kp, kd, effort
+
+
+def build_scene(
+    robot: RobotModel,
+    config: SimConfig | None = None,
+    devices: tuple[SimulatedDevice, ...] | list[SimulatedDevice] = (),
+) -> Scene:
+    """Build and compile the MuJoCo scene of a robot.
+
+    Args:
+        robot: The robot model (its point masses become MuJoCo bodies).
+        config: The simulation config; defaults when omitted.
+        devices: Devices the robot wears; they add their bodies and are bound to the scene.
+
+    Returns:
+        The compiled scene.
+
+    Raises:
+        UnknownJointError: If the config names joints or groups the robot lacks.
+        SimulationError: If MuJoCo cannot compile the scene.
+    """
+    config = config or SimConfig()
+    if config.fixed_base != robot.fixed_base:
+        raise SimulationError(
+            "the robot model and the simulation disagree on the base "
+            f"(model fixed_base={robot.fixed_base}, sim fixed_base={config.fixed_base})",
+            hint="load the robot model with the same fixed_base as the sim config",
+        )
+    _check_names(robot, config)
+    spec, base_body = _robot_spec(robot, config)
+    _add_world(spec, config)
+    _add_soles(spec, robot, config)
+    _add_point_masses(spec, robot)
+    _add_imu(spec, robot)
+    kp, kd, effort = _add_servos(spec, robot, config)
     for device in devices:
         device.add_to_spec(spec)
 

@@ -1,0 +1,43 @@
+"""A trial's recordings, read by file type: markers, EMG, ground reaction."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from exobench.human.dynamics import GroundWrench
+from exobench.io.analog_data import AnalogData
+from exobench.io.c3d import read_c3d
+from exobench.io.emg_csv import read_emg_csv
+from exobench.io.marker_data import MarkerData
+from exobench.io.opensim_table import read_opensim_table
+from exobench.io.trc import read_trc
+
+
+def read_markers(path: Path) -> MarkerData:
+    """Markers from a C3D or TRC file (a subject prefix such as ``Derrick:`` removed)."""
+    if path.suffix.lower() == ".c3d":
+        return read_c3d(path).markers.without_prefix()
+    return read_trc(path).without_prefix()
+
+
+def read_emg(path: Path) -> AnalogData:
+    """EMG from a C3D file's analogs or an EMG CSV file."""
+    if path.suffix.lower() == ".c3d":
+        return read_c3d(path).analogs
+    return read_emg_csv(path)
+
+
+def read_ground_wrench(path: Path, times_s: NDArray[np.float64]) -> GroundWrench:
+    """The ground reaction of an OpenSim external-loads table, at ``times_s`` (linear)."""
+    table = read_opensim_table(path)
+    force = np.column_stack([table.column(f"ground_force_v{a}") for a in "xyz"])
+    cop = np.column_stack([table.column(f"ground_force_p{a}") for a in "xyz"])
+    free = np.column_stack([table.column(f"ground_torque_{a}") for a in "xyz"])
+    if len(table.times_s) != len(times_s) or np.max(np.abs(table.times_s - times_s)) > 1e-6:
+        force = np.column_stack([np.interp(times_s, table.times_s, c) for c in force.T])
+        cop = np.column_stack([np.interp(times_s, table.times_s, c) for c in cop.T])
+        free = np.column_stack([np.interp(times_s, table.times_s, c) for c in free.T])
+    return GroundWrench.from_center_of_pressure(force, cop, free)

@@ -5,6 +5,7 @@ import os
 import re
 import shutil
 import subprocess
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -133,10 +134,10 @@ def test_same_config_same_numbers(tmp_path):
     for name in ("with_device.csv", "without_device.csv", "assist.csv"):
         a = (tmp_path / "a" / "conditions" / "4kg" / name).read_bytes()
         assert a == (tmp_path / "b" / "conditions" / "4kg" / name).read_bytes()
-    assert first.as_json() | {"wall_time_s": 0, "realtime_factor": 0} == second.as_json() | {
-        "wall_time_s": 0,
-        "realtime_factor": 0,
-    }
+    for name, result in first.conditions.items():
+        other = second.conditions[name]
+        assert result.metrics == other.metrics and result.indices == other.indices
+        assert replace(result.facts, wall_time_s=0.0) == replace(other.facts, wall_time_s=0.0)
 
 
 @pytest.mark.slow

@@ -91,15 +91,15 @@ def test_opensim_tools_agree_with_exobench_on_a_synthetic_lift(osim, tmp_path) -
     ours = analyze_session(HumanSessionConfig.model_validate(raw), tmp_path)
     raw["opensim"] = {}
     theirs = analyze_session(HumanSessionConfig.model_validate(raw), tmp_path)
-    assert theirs.summary["inverse_dynamics"].startswith("OpenSim")
+    assert theirs.summary.inverse_dynamics.startswith("OpenSim")
     for name, trial in ours.trials.items():
         other = theirs.trials[name]
         difference = other.tau_dyn_Nm - trial.tau_dyn_Nm
         assert np.sqrt(np.mean(difference**2)) < 0.01 * np.max(trial.tau_dyn_Nm)
         assert other.marker_rms_m == pytest.approx(trial.marker_rms_m, abs=2e-4)
         assert np.max(np.abs(other.trunk_flexion_rad - trial.trunk_flexion_rad)) < np.deg2rad(0.2)
-    for channel, gain in ours.summary["gains"].items():
-        assert theirs.summary["gains"][channel] == pytest.approx(gain, rel=0.01)
+    for channel, gain in ours.summary.gains.items():
+        assert theirs.summary.gains[channel] == pytest.approx(gain, rel=0.01)
 
 
 def test_missing_opensim_is_a_clear_error(human, tmp_path, monkeypatch) -> None:

@@ -19,7 +19,7 @@ from exobench.human.synthetic import write_synthetic_session
 def analyzed(tmp_path_factory):
     root = tmp_path_factory.mktemp("session")
     write_synthetic_session(root)
-    summary = analyze_session(load_session(root / "session.yaml"), root).summary
+    summary = analyze_session(load_session(root / "session.yaml"), root).summary.as_json()
     return root, summary
 
 

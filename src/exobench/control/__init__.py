@@ -1,4 +1,5 @@
-"""Controllers: plain objects with ``reset(...)`` and ``step(sensors) -> command``.
+"""Controllers: plain objects with ``reset(sensors)`` and ``step(sensors) -> command``.
 
-They never touch the simulator: what they know comes through `exobench.robot.interface`.
+They never touch the simulator: what they know comes through `exobench.robot.interface`, and
+the `Controller` protocol (`exobench.control.controller`) is all the control loop asks of them.
 """

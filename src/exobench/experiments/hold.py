@@ -28,14 +28,7 @@ from exobench.sim.snapshot import render_snapshot, scene_xml
 
 def hold_scenario(config: HoldConfig) -> Scenario[FixedPlan]:
     """The scenario of a hold run: the loaded robot wearing the device holds a posture."""
-    return Scenario.assemble(
-        config.robot,
-        config.sim,
-        config.load_kg_per_wrist,
-        config.device,
-        config.duration_s,
-        lambda robot: hold_posture(config.posture.solve(robot)),
-    )
+    return Scenario.from_config(config, lambda robot: hold_posture(config.posture.solve(robot)))
 
 
 def run_hold(

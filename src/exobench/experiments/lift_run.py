@@ -26,14 +26,7 @@ from exobench.io.timeseries import write_timeseries_csv
 
 def lift_scenario(config: LiftRunConfig) -> Scenario[LiftSetup]:
     """The scenario of a lift run: loaded robot, device, and the tracker over the lift."""
-    return Scenario.assemble(
-        config.robot,
-        config.sim,
-        config.load_kg_per_wrist,
-        config.device,
-        config.duration_s,
-        lambda robot: LiftSetup(robot, config),
-    )
+    return Scenario.from_config(config, lambda robot: LiftSetup(robot, config))
 
 
 def simulate_lift(

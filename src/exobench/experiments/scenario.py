@@ -69,6 +69,35 @@ def hold_posture(posture: StandingPosture) -> FixedPlan:
 PlanT = TypeVar("PlanT", bound=ControlPlan)
 
 
+class WorldConfig(Protocol):
+    """What a command's config says about the world of its run (hold, run, evaluate, ...)."""
+
+    @property
+    def robot(self) -> RobotConfig:
+        """Which robot."""
+        ...
+
+    @property
+    def sim(self) -> SimConfig:
+        """The simulated world."""
+        ...
+
+    @property
+    def load_kg_per_wrist(self) -> float:
+        """Mass held at each wrist [kg]."""
+        ...
+
+    @property
+    def device(self) -> DeviceConfig | None:
+        """The device worn; None for none."""
+        ...
+
+    @property
+    def duration_s(self) -> float:
+        """Simulated time [s]."""
+        ...
+
+
 @dataclass(frozen=True)
 class Scenario(Generic[PlanT]):
     """Everything a run needs.
@@ -113,6 +142,20 @@ class Scenario(Generic[PlanT]):
         model = robot.load(sim.fixed_base, load_kg_per_wrist)
         devices = (build_device(model, device),) if device is not None else ()
         return cls(model, sim, plan(model), duration_s, devices)
+
+    @classmethod
+    def from_config(
+        cls, config: WorldConfig, plan: Callable[[RobotModel], PlanT]
+    ) -> Scenario[PlanT]:
+        """`assemble` from a config that names robot, sim, load, device and duration."""
+        return cls.assemble(
+            config.robot,
+            config.sim,
+            config.load_kg_per_wrist,
+            config.device,
+            config.duration_s,
+            plan,
+        )
 
     @property
     def steps(self) -> int:

@@ -11,9 +11,8 @@ comparison with its truth (`truth_comparison`).
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -24,7 +23,7 @@ from exobench.human.muscle_activity import SessionEnvelopes, session_envelopes
 from exobench.human.opensim_model import import_opensim
 from exobench.human.session import HumanSessionConfig
 from exobench.human.strategy import identify_gains, own_torque
-from exobench.human.strategy_summary import summarize_strategy
+from exobench.human.strategy_summary import HumanSummary, summarize_strategy
 from exobench.human.subject_model import subject_model
 from exobench.human.trial_analysis import TrialAnalysis
 from exobench.human.truth_comparison import compare_with_truth
@@ -37,12 +36,12 @@ class SessionAnalysis:
     """The result of `analyze_session`.
 
     Attributes:
-        summary: What ``summary.json`` holds.
+        summary: The figures (``summary.as_json()`` is ``summary.json``).
         trials: Every trial's analysis, in session order.
         own_torque_Nm: The user's own torque per trial, ``Σ e_i F_i l_i`` (Eq. 2.4) [N·m].
     """
 
-    summary: dict[str, Any]
+    summary: HumanSummary
     trials: dict[str, TrialAnalysis]
     own_torque_Nm: dict[str, FloatArray]
 
@@ -100,7 +99,7 @@ def analyze_session(
         [trials[name].tau_dyn_Nm for name in no_device],
     )
     own = {name: own_torque(fit.gains_Nm, result.activities) for name, result in trials.items()}
-    strategy = summarize_strategy(
+    summary = summarize_strategy(
         session, _backend_name(session), fit, emg.normalization_V, trials, own
     )
     if session.truth is not None:
@@ -111,7 +110,7 @@ def analyze_session(
             emg.normalization_V,
             trials,
             own,
-            strategy.windows_s,
+            {n: t.ratio.window_s for n, t in summary.trials.items() if t.ratio is not None},
         )
-        comparison.add_to(strategy.summary)
-    return SessionAnalysis(strategy.summary, trials, own)
+        summary = replace(summary, truth=comparison)
+    return SessionAnalysis(summary, trials, own)

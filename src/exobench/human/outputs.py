@@ -111,7 +111,7 @@ def plot_load(
 
 def write_analysis(out: Path, analysis: SessionAnalysis) -> dict[str, Any]:
     """Write everything into `out`; returns the summary as saved."""
-    summary = analysis.summary
+    summary = analysis.summary.as_json()
     trials = {name: (r, analysis.own_torque_Nm[name]) for name, r in analysis.trials.items()}
     (out / "trials").mkdir()
     (out / "figures").mkdir()

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -11,37 +11,189 @@ from numpy.typing import NDArray
 from exobench.human.session import HumanSessionConfig
 from exobench.human.strategy import GainFit, ratio_statistics, supported_window
 from exobench.human.trial_analysis import TrialAnalysis
+from exobench.human.truth_comparison import TruthComparison
 
 FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
-class StrategySummary:
-    """The strategy figures.
+class SupportedRatio:
+    """``τ_joint / max|τ_dyn|`` of a device trial over its supported window.
 
     Attributes:
-        summary: What ``summary.json`` holds (before any truth comparison).
-        windows_s: The supported window of each device trial [s].
+        ratio_mean: Mean of the ratio [-].
+        ratio_sd: Its standard deviation [-].
+        window_s: The supported window [s].
+        device_share_mean: Mean share of ``τ_dyn`` the device carries [-].
     """
 
-    summary: dict[str, Any]
-    windows_s: dict[str, tuple[float, float]]
+    ratio_mean: float
+    ratio_sd: float
+    window_s: tuple[float, float]
+    device_share_mean: float
 
 
-def _trial_entry(result: TrialAnalysis) -> dict[str, Any]:
-    entry: dict[str, Any] = {
-        "load_kg": result.config.load_kg,
-        "device": result.config.device,
-        "tau_dyn_peak_Nm": float(np.max(result.tau_dyn_Nm)),
-        "marker_rms_m": result.marker_rms_m,
-        "marker_gaps_filled": result.gaps_filled,
-        "marker_gaps_left": result.gaps_left,
-        "emg_clipped_channels": list(result.emg_clipped),
-    }
+@dataclass(frozen=True)
+class TrialFigures:
+    """One trial's figures.
+
+    Attributes:
+        load_kg: The load lifted [kg].
+        device: Whether the device was worn.
+        tau_dyn_peak_Nm: Peak L5/S1 extension moment [N·m].
+        marker_rms_m: RMS marker error of the IK [m] (None when angles were read).
+        marker_gaps_filled: Marker gaps filled.
+        marker_gaps_left: Marker gaps too long to fill.
+        emg_clipped_channels: EMG channels found clipped.
+        bottom_up_rms_difference_Nm: Bottom-up minus top-down moment, RMS [N·m] (None: no
+            force plates).
+        ratio: The supported ratio (device trials only).
+    """
+
+    load_kg: float
+    device: bool
+    tau_dyn_peak_Nm: float
+    marker_rms_m: float | None
+    marker_gaps_filled: int
+    marker_gaps_left: int
+    emg_clipped_channels: tuple[str, ...]
+    bottom_up_rms_difference_Nm: float | None = None
+    ratio: SupportedRatio | None = None
+
+    def as_json(self) -> dict[str, Any]:
+        """As ``summary.json`` holds it."""
+        data: dict[str, Any] = {
+            "load_kg": self.load_kg,
+            "device": self.device,
+            "tau_dyn_peak_Nm": self.tau_dyn_peak_Nm,
+            "marker_rms_m": self.marker_rms_m,
+            "marker_gaps_filled": self.marker_gaps_filled,
+            "marker_gaps_left": self.marker_gaps_left,
+            "emg_clipped_channels": list(self.emg_clipped_channels),
+        }
+        if self.bottom_up_rms_difference_Nm is not None:
+            data["bottom_up_rms_difference_Nm"] = self.bottom_up_rms_difference_Nm
+        if self.ratio is not None:
+            data["ratio_mean"] = self.ratio.ratio_mean
+            data["ratio_sd"] = self.ratio.ratio_sd
+            data["window_s"] = list(self.ratio.window_s)
+            data["device_share_mean"] = self.ratio.device_share_mean
+        return data
+
+
+@dataclass(frozen=True)
+class LoadRatio:
+    """The ratio over all device trials of one load.
+
+    Attributes:
+        load_kg: The load [kg].
+        trials: Its device trials.
+        ratio_mean: Mean of ``τ_joint / max|τ_dyn|`` over their supported windows [-].
+        ratio_sd: Its standard deviation [-].
+    """
+
+    load_kg: float
+    trials: tuple[str, ...]
+    ratio_mean: float
+    ratio_sd: float
+
+
+@dataclass(frozen=True)
+class HumanSummary:
+    """The figures of the Chapter 2 analysis (``summary.json`` of ``exobench human analyze``).
+
+    Attributes:
+        inverse_dynamics: Which inverse dynamics ran.
+        channels: The EMG channels.
+        gains: ``F_i l_i`` per channel [N·m per unit of normalized activity].
+        normalization_V: The envelope value that counts as activity 1 [V].
+        fit_r2: R² of the gain fit.
+        fit_rms_Nm: Its RMS residual [N·m].
+        fit_samples: Samples it used.
+        per_load: The ratio per load key (``5kg``).
+        trials: Each trial's figures.
+        assumption2_threshold: Largest ratio mean for which the user relaxes.
+        assumption2_holds: Whether every load's ratio mean is within it.
+        assumption2_verdict: The verdict in words.
+        truth: The comparison with a synthetic subject's truth (None: a real session).
+    """
+
+    inverse_dynamics: str
+    channels: tuple[str, ...]
+    gains: dict[str, float]
+    normalization_V: dict[str, float]
+    fit_r2: float
+    fit_rms_Nm: float
+    fit_samples: int
+    per_load: dict[str, LoadRatio]
+    trials: dict[str, TrialFigures]
+    assumption2_threshold: float
+    assumption2_holds: bool
+    assumption2_verdict: str
+    truth: TruthComparison | None = field(default=None)
+
+    def as_json(self) -> dict[str, Any]:
+        """As ``summary.json`` holds it (the truth's figures beside the analysis's)."""
+        truth = self.truth
+        per_load: dict[str, Any] = {}
+        for key, group in self.per_load.items():
+            entry: dict[str, Any] = {
+                "load_kg": group.load_kg,
+                "trials": list(group.trials),
+                "ratio_mean": group.ratio_mean,
+                "ratio_sd": group.ratio_sd,
+            }
+            if truth is not None and key in truth.per_load_ratios:
+                entry["ratio_mean_truth"], entry["ratio_sd_truth"] = truth.per_load_ratios[key]
+            per_load[key] = entry
+        trials: dict[str, Any] = {}
+        for name, figures in self.trials.items():
+            trials[name] = figures.as_json()
+            if truth is not None and name in truth.trials:
+                trials[name] |= truth.trials[name].as_json()
+        data: dict[str, Any] = {
+            "inverse_dynamics": self.inverse_dynamics,
+            "channels": list(self.channels),
+            "gains": self.gains,
+            "gains_unit": "N·m per unit of normalized activity (F_i l_i, Eq. 2.6)",
+            "normalization_V": self.normalization_V,
+            "fit_r2": self.fit_r2,
+            "fit_rms_Nm": self.fit_rms_Nm,
+            "fit_samples": self.fit_samples,
+            "per_load": per_load,
+            "trials": trials,
+            "assumption2_threshold": self.assumption2_threshold,
+            "assumption2_holds": self.assumption2_holds,
+            "assumption2_verdict": self.assumption2_verdict,
+        }
+        if truth is not None:
+            data["gains_truth"] = truth.gains_truth
+            data["gains_error_pct"] = truth.gains_error_pct
+            data["own_torque_rms_error_pct"] = truth.own_torque_rms_error_pct
+        return data
+
+
+def _trial_figures(result: TrialAnalysis, own: FloatArray) -> TrialFigures:
+    bottom_up = None
     if result.tau_dyn_bottom_up_Nm is not None:
         difference = result.tau_dyn_bottom_up_Nm - result.tau_dyn_Nm
-        entry["bottom_up_rms_difference_Nm"] = float(np.sqrt(np.mean(difference**2)))
-    return entry
+        bottom_up = float(np.sqrt(np.mean(difference**2)))
+    ratio = None
+    if result.config.device:
+        window = supported_window(result.times_s, result.trunk_flexion_rad)
+        stats = ratio_statistics(result.times_s, result.tau_dyn_Nm, own, window)
+        ratio = SupportedRatio(stats.mean, stats.sd, window, stats.device_share_mean)
+    return TrialFigures(
+        load_kg=result.config.load_kg,
+        device=result.config.device,
+        tau_dyn_peak_Nm=float(np.max(result.tau_dyn_Nm)),
+        marker_rms_m=result.marker_rms_m,
+        marker_gaps_filled=result.gaps_filled,
+        marker_gaps_left=result.gaps_left,
+        emg_clipped_channels=result.emg_clipped,
+        bottom_up_rms_difference_Nm=bottom_up,
+        ratio=ratio,
+    )
 
 
 def summarize_strategy(
@@ -51,7 +203,7 @@ def summarize_strategy(
     normalization_V: FloatArray,
     trials: dict[str, TrialAnalysis],
     own_torque_Nm: dict[str, FloatArray],
-) -> StrategySummary:
+) -> HumanSummary:
     """Per-trial figures, the ratio ``τ_joint / max|τ_dyn|`` per load and the Assumption 2 verdict.
 
     Args:
@@ -63,61 +215,49 @@ def summarize_strategy(
         own_torque_Nm: The user's own torque per trial [N·m].
 
     Returns:
-        The summary and the supported windows.
+        The summary (no truth comparison yet).
     """
     channels = session.emg.channels
-    per_trial: dict[str, Any] = {}
-    per_load: dict[str, dict[str, Any]] = {}
-    ratios: dict[str, list[FloatArray]] = {}
-    windows: dict[str, tuple[float, float]] = {}
-    for name, result in trials.items():
-        entry = _trial_entry(result)
-        if result.config.device:
-            own = own_torque_Nm[name]
-            window = supported_window(result.times_s, result.trunk_flexion_rad)
-            windows[name] = window
-            stats = ratio_statistics(result.times_s, result.tau_dyn_Nm, own, window)
-            entry.update(
-                ratio_mean=stats.mean,
-                ratio_sd=stats.sd,
-                window_s=list(window),
-                device_share_mean=stats.device_share_mean,
-            )
-            key = f"{result.config.load_kg:g}kg"
-            group = per_load.setdefault(key, {"load_kg": result.config.load_kg, "trials": []})
-            group["trials"].append(name)
-            inside = (result.times_s >= window[0]) & (result.times_s <= window[1])
-            ratios.setdefault(key, []).append(own[inside] / np.max(np.abs(result.tau_dyn_Nm)))
-        per_trial[name] = entry
-    for key, group in per_load.items():
-        values = np.concatenate(ratios[key])
-        group["ratio_mean"] = float(values.mean())
-        group["ratio_sd"] = float(values.std())
+    figures = {name: _trial_figures(r, own_torque_Nm[name]) for name, r in trials.items()}
+    grouped: dict[str, list[str]] = {}
+    for name, entry in figures.items():
+        if entry.ratio is not None:
+            grouped.setdefault(f"{entry.load_kg:g}kg", []).append(name)
+    per_load: dict[str, LoadRatio] = {}
+    for key, names in grouped.items():
+        parts = []
+        for name in names:
+            result, window = trials[name], figures[name].ratio
+            assert window is not None
+            t0, t1 = window.window_s
+            inside = (result.times_s >= t0) & (result.times_s <= t1)
+            parts.append(own_torque_Nm[name][inside] / np.max(np.abs(result.tau_dyn_Nm)))
+        values = np.concatenate(parts)
+        load = figures[names[0]].load_kg
+        per_load[key] = LoadRatio(load, tuple(names), float(values.mean()), float(values.std()))
     threshold = session.assumption2_threshold
-    worst = max((g["ratio_mean"] for g in per_load.values()), default=float("nan"))
+    worst = max((g.ratio_mean for g in per_load.values()), default=float("nan"))
     judged = (
         "relaxes and lets the device carry the trunk"
         if worst <= threshold
         else "still makes a large part of the lumbar torque"
     )
     with_device = any(result.config.device for result in trials.values())
-    summary: dict[str, Any] = {
-        "inverse_dynamics": backend,
-        "channels": list(channels),
-        "gains": dict(zip(channels, fit.gains_Nm.tolist(), strict=True)),
-        "gains_unit": "N·m per unit of normalized activity (F_i l_i, Eq. 2.6)",
-        "normalization_V": dict(zip(channels, normalization_V.tolist(), strict=True)),
-        "fit_r2": fit.r2,
-        "fit_rms_Nm": fit.rms_Nm,
-        "fit_samples": fit.n_samples,
-        "per_load": per_load,
-        "trials": per_trial,
-        "assumption2_threshold": threshold,
-        "assumption2_holds": with_device and bool(worst <= threshold),
-        "assumption2_verdict": (
+    return HumanSummary(
+        inverse_dynamics=backend,
+        channels=tuple(channels),
+        gains=dict(zip(channels, fit.gains_Nm.tolist(), strict=True)),
+        normalization_V=dict(zip(channels, normalization_V.tolist(), strict=True)),
+        fit_r2=fit.r2,
+        fit_rms_Nm=fit.rms_Nm,
+        fit_samples=fit.n_samples,
+        per_load=per_load,
+        trials=figures,
+        assumption2_threshold=threshold,
+        assumption2_holds=with_device and bool(worst <= threshold),
+        assumption2_verdict=(
             "no trial with the device"
             if not with_device
             else f"the user {judged}: largest ratio mean {worst:.3f} vs threshold {threshold:.2f}"
         ),
-    }
-    return StrategySummary(summary, windows)
+    )

@@ -34,6 +34,14 @@ class TrialTruth:
     ratio_mean_truth: float
     ratio_sd_truth: float
 
+    def as_json(self) -> dict[str, Any]:
+        """As ``summary.json`` holds it beside the trial's figures."""
+        return {
+            "own_torque_rms_error_pct": self.own_torque_rms_error_pct,
+            "ratio_mean_truth": self.ratio_mean_truth,
+            "ratio_sd_truth": self.ratio_sd_truth,
+        }
+
 
 @dataclass(frozen=True)
 class TruthComparison:
@@ -56,21 +64,6 @@ class TruthComparison:
         """The worst device trial's own-torque error [%] (None without device trials)."""
         errors = [t.own_torque_rms_error_pct for t in self.trials.values()]
         return max(errors) if errors else None
-
-    def add_to(self, summary: dict[str, Any]) -> None:
-        """Put the comparison's figures beside the analysis's in ``summary`` (as saved)."""
-        for name, trial in self.trials.items():
-            summary["trials"][name].update(
-                own_torque_rms_error_pct=trial.own_torque_rms_error_pct,
-                ratio_mean_truth=trial.ratio_mean_truth,
-                ratio_sd_truth=trial.ratio_sd_truth,
-            )
-        for key, (mean, sd) in self.per_load_ratios.items():
-            summary["per_load"][key]["ratio_mean_truth"] = mean
-            summary["per_load"][key]["ratio_sd_truth"] = sd
-        summary["gains_truth"] = self.gains_truth
-        summary["gains_error_pct"] = self.gains_error_pct
-        summary["own_torque_rms_error_pct"] = self.own_torque_rms_error_pct
 
 
 def compare_with_truth(

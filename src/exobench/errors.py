@@ -91,6 +91,14 @@ class IdentificationError(ExobenchError):
     """The EMG-to-torque gains cannot be identified (no no-device trial, degenerate data)."""
 
 
+class RetargetError(ExobenchError):
+    """A human motion cannot be put on the robot (unmapped markers, a failed identification)."""
+
+
+class MarkerMapError(RetargetError, ConfigError):
+    """A marker map names a marker or landmark that cannot be placed on the robot."""
+
+
 class OptionalDependencyError(ExobenchError):
     """An optional part is asked for but its extra is not installed (OpenSim, ...)."""
 

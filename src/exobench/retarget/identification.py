@@ -1,0 +1,262 @@
+"""`identify_morphing`: the morphing and the motion, identified together from a marker trajectory.
+
+One objective (Ayusawa & Yoshida 2017): ``Σ_t Σ_j |p_j(q_t; s, o) − m_j(t)|²`` over the motion
+``q_t``, the segment scales ``s`` and the marker offsets ``o``, plus weak priors that hold what
+the motion does not excite (a constant joint angle traded against the offsets of the markers
+beyond it; a segment that never moves relative to its markers): scales at their current values,
+offsets at their landmarks stretched with their links, unobserved joints at rest.
+
+It is minimized by Gauss–Newton on all unknowns at once. The normal matrix is block-arrow shaped
+(one ``nv × nv`` block per frame, coupled only through the morphing's few unknowns), so each
+step eliminates the frames (Schur complement) and solves for the morphing first, then each
+frame: ``O(frames)`` work. A scale never changes a rotation, so for given joint angles a marker
+is linear in ``(s, o)`` (`marker_position_terms`), which gives the morphing's Jacobian exactly.
+The motion starts from a frame-by-frame marker IK with the landmarks' offsets.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+
+from exobench.errors import RetargetError
+from exobench.retarget.landmarks import RobotLandmark
+from exobench.retarget.marker_ik import MarkerFit, fit_markers
+from exobench.retarget.morphed_model import (
+    MarkerSite,
+    MorphedModel,
+    Morphing,
+    marker_position_terms,
+    nominal_offsets,
+    segment_of_joints,
+)
+from exobench.retarget.segments import MorphSegment
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class IdentificationResult:
+    """The identified morphing and motion.
+
+    Attributes:
+        morphing: Scales and marker offsets.
+        fit: The motion on the morphed robot and the marker residuals.
+        rms_history_m: Marker RMS before the first step and after each [m].
+    """
+
+    morphing: Morphing
+    fit: MarkerFit
+    rms_history_m: tuple[float, ...]
+
+    @property
+    def marker_rms_m(self) -> float:
+        """RMS of the final marker residuals [m]."""
+        return float(np.sqrt(np.nanmean(self.fit.residuals_m**2)))
+
+
+@dataclass(frozen=True)
+class PriorWeights:
+    """Weights of the priors (a marker's squared error over one frame weighs 1 [m²]).
+
+    Attributes:
+        scale_m2: Of a scale at 1, per unit scale² [m²].
+        offset: Of an offset at its stretched landmark, in frames' worth of that marker [-].
+        rest_posture_m2_per_rad2: Of a joint at its rest angle [m²/rad²], tiny: it only holds
+            joints that no marker sees.
+    """
+
+    scale_m2: float = 1e-3
+    offset: float = 0.1
+    rest_posture_m2_per_rad2: float = 1e-6
+
+
+def _unknowns(
+    morphing: Morphing, sites: list[MarkerSite], segments: tuple[MorphSegment, ...]
+) -> FloatArray:
+    values = [morphing.scales[s.name] for s in segments]
+    for site in sites:
+        values.extend(site.offset_in_joint(morphing.offsets_m[site.name]))
+    return np.array(values)
+
+
+def _morphing(
+    values: FloatArray, sites: list[MarkerSite], segments: tuple[MorphSegment, ...]
+) -> Morphing:
+    n = len(segments)
+    return Morphing(
+        scales={s.name: float(values[k]) for k, s in enumerate(segments)},
+        offsets_m={
+            site.name: site.offset_in_link(values[n + 3 * m : n + 3 * m + 3])
+            for m, site in enumerate(sites)
+        },
+    )
+
+
+def _prior_normal_equations(
+    sites: list[MarkerSite],
+    segments: tuple[MorphSegment, ...],
+    landmarks: dict[str, RobotLandmark],
+    values: FloatArray,
+    frames: int,
+    weights: PriorWeights,
+) -> tuple[FloatArray, FloatArray]:
+    """The priors' part of the morphing's normal equations (``H``, ``g`` at ``values``).
+
+    Scales: ``s − 1``. Offsets (joint frame): ``o − (s_link R ô + t)``, the landmark ``ô`` on
+    its link stretched by the link's scale (``R``, ``t``: the link in its joint's frame), so
+    the prior is linear in the unknowns and Gauss–Newton sees it exactly.
+    """
+    n_seg, n_m = len(segments), values.size
+    h = np.zeros((n_m, n_m))
+    g = np.zeros(n_m)
+    for k in range(n_seg):
+        h[k, k] += weights.scale_m2
+        g[k] -= weights.scale_m2 * (values[k] - 1.0)
+    w = weights.offset * frames
+    for m, site in enumerate(sites):
+        block = slice(n_seg + 3 * m, n_seg + 3 * m + 3)
+        direction = site.link_in_joint.rotation @ np.asarray(landmarks[site.name].offset_m)
+        jac = np.zeros((3, n_m))
+        jac[:, block] = np.eye(3)
+        scale = 1.0
+        if site.segment is not None:
+            jac[:, site.segment] = -direction
+            scale = values[site.segment]
+        residual = values[block] - (scale * direction + site.link_in_joint.translation)
+        h += w * jac.T @ jac
+        g -= w * jac.T @ residual
+    return h, g
+
+
+def _gauss_newton_step(
+    model: pin.Model,
+    sites: list[MarkerSite],
+    segments: tuple[MorphSegment, ...],
+    landmarks: dict[str, RobotLandmark],
+    q: FloatArray,
+    markers: FloatArray,
+    values: FloatArray,
+    rest: FloatArray,
+    weights: PriorWeights,
+) -> tuple[FloatArray, FloatArray]:
+    """One Gauss–Newton step on all frames and the morphing (frames eliminated first)."""
+    morphed = MorphedModel(model, segments, sites, _morphing(values, sites, segments))
+    base_data = model.createData()
+    segment_of = segment_of_joints(model, segments)
+    n_seg, n_m, nv = len(segments), values.size, model.nv
+    frames = q.shape[0]
+    h_mm, g_m = _prior_normal_equations(sites, segments, landmarks, values, frames, weights)
+    blocks = []
+    rest_weight = np.zeros(nv)
+    rest_weight[6:] = weights.rest_posture_m2_per_rad2
+    data = morphed.data
+    for t in range(frames):
+        seen = np.flatnonzero(np.all(np.isfinite(markers[t]), axis=1))
+        pin.computeJointJacobians(morphed.model, data, q[t])
+        pin.updateFramePlacements(morphed.model, data)
+        _, stretch, rotation = marker_position_terms(
+            model, base_data, q[t], sites, segment_of, n_seg
+        )
+        j_q = np.zeros((3 * seen.size, nv))
+        j_m = np.zeros((3 * seen.size, n_m))
+        error = np.zeros(3 * seen.size)
+        for row, m in enumerate(seen):
+            frame = morphed.marker_frames[m]
+            rows = slice(3 * row, 3 * row + 3)
+            error[rows] = markers[t, m] - data.oMf[frame].translation
+            j_q[rows] = pin.getFrameJacobian(
+                morphed.model, data, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+            )[:3]
+            j_m[rows, :n_seg] = stretch[m]
+            j_m[rows, n_seg + 3 * m : n_seg + 3 * m + 3] = rotation[m]
+        h_tt = j_q.T @ j_q + np.diag(rest_weight) + 1e-9 * np.eye(nv)
+        g_t = j_q.T @ error
+        g_t[6:] += rest_weight[6:] * (rest - q[t, 7:])
+        h_tm = j_q.T @ j_m
+        h_mm += j_m.T @ j_m
+        g_m += j_m.T @ error
+        factor = np.linalg.cholesky(h_tt)
+        solved_g = np.linalg.solve(factor.T, np.linalg.solve(factor, g_t))
+        solved_m = np.linalg.solve(factor.T, np.linalg.solve(factor, h_tm))
+        h_mm -= h_tm.T @ solved_m
+        g_m -= h_tm.T @ solved_g
+        blocks.append((solved_g, solved_m))
+    step_m = np.linalg.solve(h_mm, g_m)
+    new_q = np.empty_like(q)
+    lower, upper = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
+    for t, (solved_g, solved_m) in enumerate(blocks):
+        step_q = solved_g - solved_m @ step_m
+        new_q[t] = pin.integrate(model, q[t], step_q)
+        new_q[t, 7:] = np.clip(new_q[t, 7:], lower, upper)
+    return new_q, values + step_m
+
+
+def identify_morphing(
+    model: pin.Model,
+    sites: list[MarkerSite],
+    segments: tuple[MorphSegment, ...],
+    markers: FloatArray,
+    q0: FloatArray,
+    landmarks: dict[str, RobotLandmark],
+    *,
+    weights: PriorWeights | None = None,
+    steps: int = 12,
+    tolerance_m: float = 1e-7,
+    progress: Callable[[str], None] | None = None,
+) -> IdentificationResult:
+    """Identify the morphing and the motion from a marker trajectory.
+
+    Args:
+        model: The unstretched robot model (free-flyer base).
+        sites: The markers' sites.
+        segments: The morphing's segments.
+        markers: (frames x markers x 3) measured positions [m] (NaN: missing).
+        q0: Configuration to start the first frame's IK from (its joints are also the rest
+            posture of the prior).
+        landmarks: The markers' landmarks (the starting offsets).
+        weights: The priors' weights.
+        steps: Gauss–Newton steps at most.
+        tolerance_m: Stop when the marker RMS improves by less than this [m].
+        progress: Called with a line of text after each step.
+
+    Returns:
+        The morphing, the motion and the residuals.
+
+    Raises:
+        RetargetError: If the markers are not frames x markers x 3 or hold no position.
+    """
+    if markers.ndim != 3 or markers.shape[1] != len(sites) or markers.shape[2] != 3:
+        raise RetargetError(f"markers must be frames x {len(sites)} x 3, got {markers.shape}")
+    if not np.isfinite(markers).any():
+        raise RetargetError("the recording has no marker position in any frame")
+    weights = weights or PriorWeights()
+    scales = {segment.name: 1.0 for segment in segments}
+    start = Morphing(scales, nominal_offsets(sites, landmarks, segments, scales))
+    fit = fit_markers(MorphedModel(model, segments, sites, start), markers, q0)
+    values, q = _unknowns(start, sites, segments), fit.q
+    history = [float(np.sqrt(np.nanmean(fit.residuals_m**2)))]
+    rest = q0[7:]
+    for index in range(steps):
+        q, values = _gauss_newton_step(
+            model, sites, segments, landmarks, q, markers, values, rest, weights
+        )
+        morphed = MorphedModel(model, segments, sites, _morphing(values, sites, segments))
+        residuals = np.array(
+            [
+                np.linalg.norm(morphed.marker_positions(q[t]) - markers[t], axis=1)
+                for t in range(len(q))
+            ]
+        )
+        history.append(float(np.sqrt(np.nanmean(residuals**2))))
+        if progress is not None:
+            progress(f"identification step {index + 1}: marker RMS {1000 * history[-1]:.3f} mm")
+        if history[-2] - history[-1] < tolerance_m:
+            break
+    return IdentificationResult(
+        _morphing(values, sites, segments), MarkerFit(q, residuals), tuple(history)
+    )

@@ -1,0 +1,121 @@
+"""Marker inverse kinematics on the morphed robot, frame by frame (damped Gauss–Newton).
+
+Each frame minimizes ``Σ_j |p_j(q) − m_j|²`` over the configuration ``q`` (base pose and joint
+angles) from the previous frame's solution, with the joints kept inside their limits (each
+step is clipped to the box, an active-set projection) and a Levenberg damping ``μ`` that also
+keeps unobserved joints where they were. Missing markers (NaN) drop out of their frame.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+
+from exobench.retarget.morphed_model import MorphedModel
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class MarkerFit:
+    """The fit of a marker trajectory.
+
+    Attributes:
+        q: (frames x nq) configurations.
+        residuals_m: (frames x markers) distance of each fitted marker to the measured one
+            [m] (NaN where the marker is missing).
+    """
+
+    q: FloatArray
+    residuals_m: FloatArray
+
+
+def _clip_joints(model: pin.Model, q: FloatArray) -> FloatArray:
+    lower, upper = model.lowerPositionLimit, model.upperPositionLimit
+    q = q.copy()
+    q[7:] = np.clip(q[7:], lower[7:], upper[7:])
+    return q
+
+
+def fit_frame(
+    morphed: MorphedModel,
+    targets: FloatArray,
+    q0: FloatArray,
+    iterations: int = 8,
+    damping: float = 1e-4,
+    tolerance_m: float = 1e-6,
+) -> FloatArray:
+    """The configuration that puts the morphed robot's markers on ``targets``.
+
+    Args:
+        morphed: The morphed robot.
+        targets: (markers x 3) measured positions [m]; NaN rows are left out.
+        q0: Starting configuration.
+        iterations: Gauss–Newton steps at most.
+        damping: Levenberg damping ``μ`` [m²/rad²].
+        tolerance_m: Stop when the step moves no marker more than this [m].
+
+    Returns:
+        The fitted configuration.
+    """
+    model, data = morphed.model, morphed.data
+    seen = np.flatnonzero(np.all(np.isfinite(targets), axis=1))
+    frames = [morphed.marker_frames[i] for i in seen]
+    goal = targets[seen]
+    q = _clip_joints(model, q0)
+    jacobian = np.zeros((3 * len(frames), model.nv))
+    regularizer = damping * np.eye(model.nv)
+    lower, upper = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
+    for _ in range(iterations):
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        error = np.concatenate([goal[k] - data.oMf[f].translation for k, f in enumerate(frames)])
+        for k, f in enumerate(frames):
+            jacobian[3 * k : 3 * k + 3] = pin.getFrameJacobian(
+                model, data, f, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+            )[:3]
+        # Joints at a limit and pushed outwards are held (active set), the rest move.
+        free = np.ones(model.nv, dtype=bool)
+        gradient = jacobian.T @ error
+        joints = q[7:]
+        at_lower = (joints <= lower + 1e-9) & (gradient[6:] < 0)
+        at_upper = (joints >= upper - 1e-9) & (gradient[6:] > 0)
+        free[6:] = ~(at_lower | at_upper)
+        j_free = jacobian[:, free]
+        step = np.zeros(model.nv)
+        step[free] = np.linalg.solve(
+            j_free.T @ j_free + regularizer[np.ix_(free, free)], j_free.T @ error
+        )
+        q = _clip_joints(model, pin.integrate(model, q, step))
+        if np.max(np.abs(jacobian @ step)) < tolerance_m:
+            break
+    return q
+
+
+def fit_markers(
+    morphed: MorphedModel, markers: FloatArray, q0: FloatArray, iterations: int = 8
+) -> MarkerFit:
+    """Fit every frame of a marker trajectory, each from the previous frame's solution.
+
+    Args:
+        morphed: The morphed robot.
+        markers: (frames x markers x 3) measured positions [m], in the order of
+            ``morphed.sites``.
+        q0: Configuration to start the first frame from.
+        iterations: Gauss–Newton steps per frame at most.
+
+    Returns:
+        The configurations and the residuals.
+    """
+    q = q0
+    solutions = np.zeros((markers.shape[0], morphed.model.nq))
+    residuals = np.full(markers.shape[:2], np.nan)
+    for t in range(markers.shape[0]):
+        q = fit_frame(morphed, markers[t], q, iterations)
+        solutions[t] = q
+        fitted = morphed.marker_positions(q)
+        residuals[t] = np.linalg.norm(fitted - markers[t], axis=1)
+    return MarkerFit(solutions, residuals)

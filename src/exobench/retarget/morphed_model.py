@@ -1,0 +1,221 @@
+"""`MorphedModel`: the robot's kinematics stretched by the morphing, with the human's markers on it.
+
+The morphing (Ayusawa & Yoshida 2017) maps the human's body onto the robot's: per-segment scale
+factors `s` stretch the robot's joint placements (`MorphSegment`), and each marker sits at an
+offset `o` on a robot link. The human's markers are fitted on this stretched robot; the joint
+angles found are the robot's motion. Scales never change a rotation, so for given joint angles
+a marker's position is linear in ``(s, o)`` (`marker_position_terms`), which is what makes the
+identification a linear least squares between IK passes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+
+from exobench.errors import MarkerMapError, RobotModelError, format_choices
+from exobench.retarget.landmarks import RobotLandmark
+from exobench.retarget.segments import MorphSegment
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Morphing:
+    """The morphing's parameters.
+
+    Attributes:
+        scales: Scale factor of each segment [-].
+        offsets_m: Each marker's position in its link's frame [m].
+    """
+
+    scales: dict[str, float]
+    offsets_m: dict[str, FloatArray]
+
+
+@dataclass(frozen=True)
+class MarkerSite:
+    """Where a marker is attached in the model.
+
+    Attributes:
+        name: The marker.
+        link: The robot link frame named by its landmark.
+        joint: The joint that carries the link.
+        link_in_joint: The link frame's placement in the joint frame.
+        segment: Index of the segment whose scale stretches the link (the segment of a joint
+            the link carries; None for an end link such as a foot or the head).
+    """
+
+    name: str
+    link: str
+    joint: int
+    link_in_joint: pin.SE3
+    segment: int | None
+
+    def offset_in_joint(self, offset_in_link: FloatArray) -> FloatArray:
+        """A marker offset given in the link frame, in the joint frame [m]."""
+        return np.asarray(self.link_in_joint.act(np.asarray(offset_in_link, dtype=float)))
+
+    def offset_in_link(self, offset_in_joint: FloatArray) -> FloatArray:
+        """A marker offset given in the joint frame, in the link frame [m]."""
+        return np.asarray(self.link_in_joint.actInv(np.asarray(offset_in_joint, dtype=float)))
+
+
+def marker_sites(
+    model: pin.Model, landmarks: dict[str, RobotLandmark], segments: tuple[MorphSegment, ...]
+) -> list[MarkerSite]:
+    """The sites of the markers on the robot model.
+
+    Raises:
+        MarkerMapError: If a landmark names a link the robot does not have.
+    """
+    owner = segment_of_joints(model, segments)
+    sites = []
+    for name, landmark in landmarks.items():
+        if not model.existFrame(landmark.link):
+            links = [f.name for f in model.frames if f.type == pin.FrameType.BODY]
+            raise MarkerMapError(
+                f"marker '{name}': the robot has no link '{landmark.link}'",
+                hint=f"links: {format_choices(links)}",
+            )
+        frame = model.frames[model.getFrameId(landmark.link)]
+        joint = int(frame.parentJoint)
+        children = [j for j in range(1, model.njoints) if model.parents[j] == joint]
+        segment = next((owner[j] for j in children if j in owner), None)
+        sites.append(MarkerSite(name, landmark.link, joint, frame.placement, segment))
+    return sites
+
+
+def nominal_offsets(
+    sites: list[MarkerSite],
+    landmarks: dict[str, RobotLandmark],
+    segments: tuple[MorphSegment, ...],
+    scales: dict[str, float],
+) -> dict[str, FloatArray]:
+    """The landmarks' offsets on links stretched by ``scales`` (each by its link's segment) [m]."""
+    offsets = {}
+    for site in sites:
+        scale = 1.0 if site.segment is None else scales[segments[site.segment].name]
+        offsets[site.name] = scale * np.asarray(landmarks[site.name].offset_m, dtype=float)
+    return offsets
+
+
+def segment_of_joints(model: pin.Model, segments: tuple[MorphSegment, ...]) -> dict[int, int]:
+    """Joint id → index of the segment that scales its placement.
+
+    Raises:
+        RobotModelError: If a segment names a joint the robot does not have.
+    """
+    owner: dict[int, int] = {}
+    for index, segment in enumerate(segments):
+        for joint in segment.joints:
+            if not model.existJointName(joint):
+                raise RobotModelError(
+                    f"morphing segment '{segment.name}' names unknown joint '{joint}'"
+                )
+            owner[int(model.getJointId(joint))] = index
+    return owner
+
+
+class MorphedModel:
+    """The robot model stretched by a morphing, its markers as frames.
+
+    Args:
+        model: The robot's Pinocchio model (free-flyer base).
+        segments: The morphing's segments.
+        sites: The markers' sites.
+        morphing: The scales and the offsets (link frame) to build with.
+    """
+
+    def __init__(
+        self,
+        model: pin.Model,
+        segments: tuple[MorphSegment, ...],
+        sites: list[MarkerSite],
+        morphing: Morphing,
+    ) -> None:
+        self.base = model
+        self.segments = segments
+        self.sites = sites
+        self.morphing = morphing
+        stretched = pin.Model(model)
+        for joint, index in segment_of_joints(model, segments).items():
+            placement = model.jointPlacements[joint]
+            scale = morphing.scales[segments[index].name]
+            stretched.jointPlacements[joint] = pin.SE3(
+                placement.rotation, scale * placement.translation
+            )
+        self.marker_frames: list[int] = []
+        for site in sites:
+            offset = site.offset_in_joint(morphing.offsets_m[site.name])
+            frame = pin.Frame(
+                f"marker_{site.name}",
+                site.joint,
+                pin.SE3(np.eye(3), offset),
+                pin.FrameType.OP_FRAME,
+            )
+            self.marker_frames.append(int(stretched.addFrame(frame, False)))
+        self.model = stretched
+        self.data = stretched.createData()
+
+    def marker_positions(self, q: FloatArray) -> FloatArray:
+        """World positions of the markers at ``q`` (markers x 3) [m]."""
+        pin.forwardKinematics(self.model, self.data, q)
+        pin.updateFramePlacements(self.model, self.data)
+        return np.array([self.data.oMf[f].translation for f in self.marker_frames])
+
+
+def chain_joints(model: pin.Model, joint: int) -> list[int]:
+    """The joints from ``joint`` up to (not including) the root joint, distal first."""
+    chain = []
+    while joint > 1:
+        chain.append(joint)
+        joint = int(model.parents[joint])
+    return chain
+
+
+def marker_position_terms(
+    model: pin.Model,
+    data: pin.Data,
+    q: FloatArray,
+    sites: list[MarkerSite],
+    segment_of: dict[int, int],
+    n_segments: int,
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """A marker's position at ``q`` as ``fixed + S s + R o`` (linear in scales and offsets).
+
+    Evaluated on the unstretched model: the vector from a joint's parent to the joint is
+    ``R_parent t_joint``, and a segment's scale multiplies the ``t`` of its joints.
+
+    Args:
+        model: The unstretched robot model.
+        data: Its data.
+        q: Joint configuration (Pinocchio's convention).
+        sites: The markers' sites.
+        segment_of: Joint id → segment index (`segment_of_joints`).
+        n_segments: Number of segments.
+
+    Returns:
+        ``fixed`` (markers x 3) [m], ``S`` (markers x 3 x segments) [m] and ``R``
+        (markers x 3 x 3), the rotation of each marker's joint frame.
+    """
+    pin.forwardKinematics(model, data, q)
+    fixed = np.zeros((len(sites), 3))
+    stretch = np.zeros((len(sites), 3, n_segments))
+    rotation = np.zeros((len(sites), 3, 3))
+    for m, site in enumerate(sites):
+        fixed[m] = data.oMi[1].translation
+        for joint in chain_joints(model, site.joint):
+            step = data.oMi[int(model.parents[joint])].rotation @ (
+                model.jointPlacements[joint].translation
+            )
+            index = segment_of.get(joint)
+            if index is None:
+                fixed[m] += step
+            else:
+                stretch[m, :, index] += step
+        rotation[m] = data.oMi[site.joint].rotation
+    return fixed, stretch, rotation

@@ -196,6 +196,34 @@ def _gauss_newton_step(
     return new_q, values + step_m
 
 
+def _objective(
+    model: pin.Model,
+    sites: list[MarkerSite],
+    segments: tuple[MorphSegment, ...],
+    landmarks: dict[str, RobotLandmark],
+    q: FloatArray,
+    markers: FloatArray,
+    values: FloatArray,
+    rest: FloatArray,
+    weights: PriorWeights,
+) -> tuple[float, FloatArray]:
+    """The objective (markers and priors) and the marker residuals (frames x markers) [m]."""
+    morphed = MorphedModel(model, segments, sites, _morphing(values, sites, segments))
+    fitted = np.array([morphed.marker_positions(q_t) for q_t in q])
+    residuals = np.linalg.norm(fitted - markers, axis=2)
+    cost = float(np.nansum(residuals**2))
+    n_seg = len(segments)
+    cost += weights.scale_m2 * float(np.sum((values[:n_seg] - 1.0) ** 2))
+    w = weights.offset * q.shape[0]
+    for m, site in enumerate(sites):
+        direction = site.link_in_joint.rotation @ np.asarray(landmarks[site.name].offset_m)
+        scale = 1.0 if site.segment is None else values[site.segment]
+        block = values[n_seg + 3 * m : n_seg + 3 * m + 3]
+        cost += w * float(np.sum((block - scale * direction - site.link_in_joint.translation) ** 2))
+    cost += weights.rest_posture_m2_per_rad2 * float(np.sum((q[:, 7:] - rest) ** 2))
+    return cost, residuals
+
+
 def identify_morphing(
     model: pin.Model,
     sites: list[MarkerSite],
@@ -221,7 +249,8 @@ def identify_morphing(
         landmarks: The markers' landmarks (the starting offsets).
         weights: The priors' weights.
         steps: Gauss–Newton steps at most.
-        tolerance_m: Stop when the marker RMS improves by less than this [m].
+        tolerance_m: Stop when a step lowers the objective by less than this squared per frame
+            [m].
         progress: Called with a line of text after each step.
 
     Returns:
@@ -241,21 +270,25 @@ def identify_morphing(
     values, q = _unknowns(start, sites, segments), fit.q
     history = [float(np.sqrt(np.nanmean(fit.residuals_m**2)))]
     rest = q0[7:]
+    residuals = fit.residuals_m
+    cost = _objective(model, sites, segments, landmarks, q, markers, values, rest, weights)[0]
     for index in range(steps):
-        q, values = _gauss_newton_step(
+        trial_q, trial_values = _gauss_newton_step(
             model, sites, segments, landmarks, q, markers, values, rest, weights
         )
-        morphed = MorphedModel(model, segments, sites, _morphing(values, sites, segments))
-        residuals = np.array(
-            [
-                np.linalg.norm(morphed.marker_positions(q[t]) - markers[t], axis=1)
-                for t in range(len(q))
-            ]
+        trial_cost, trial_residuals = _objective(
+            model, sites, segments, landmarks, trial_q, markers, trial_values, rest, weights
         )
+        # A step that does not lower the objective (the limits cut it, or it left the region
+        # where the linearization holds) is not taken: the fit has converged.
+        if trial_cost >= cost:
+            break
+        improvement = cost - trial_cost
+        q, values, cost, residuals = trial_q, trial_values, trial_cost, trial_residuals
         history.append(float(np.sqrt(np.nanmean(residuals**2))))
         if progress is not None:
             progress(f"identification step {index + 1}: marker RMS {1000 * history[-1]:.3f} mm")
-        if history[-2] - history[-1] < tolerance_m:
+        if improvement < tolerance_m**2 * markers.shape[0]:
             break
     return IdentificationResult(
         _morphing(values, sites, segments), MarkerFit(q, residuals), tuple(history)

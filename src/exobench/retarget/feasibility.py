@@ -1,0 +1,137 @@
+"""The retargeted motion made feasible for the real robot: planted soles, balance, limits.
+
+The identified motion lives on the morphed (stretched) robot. On the real robot, loads and
+device included as point masses, each frame is solved by differential IK (Pink, QP by DAQP):
+the joints follow the identified angles (posture task, low-passed against marker jitter),
+both soles stay flat where they were planted on the floor (high-cost frame tasks), the joint
+position and velocity limits hold (Pink's limits), and where the centre of mass would leave the
+support polygon shrunk by the margin an inequality holds it there (`CenterOfMassSupportLimit`:
+it does nothing while the CoM is well inside, so it never resists a balanced motion).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+from pink.limits import Limit
+from pydantic import Field
+from scipy.signal import butter, filtfilt
+
+from exobench.io.config_file import StrictConfig
+from exobench.retarget.com_support_limit import CenterOfMassSupportLimit
+from exobench.retarget.support_polygon import SupportPolygon
+from exobench.robot.dynamics import frame_placement
+from exobench.robot.model import RobotModel
+
+FloatArray = NDArray[np.float64]
+
+
+class FeasibilityConfig(StrictConfig):
+    """How the motion is made feasible.
+
+    Attributes:
+        com_margin_m: Least distance of the CoM from the support polygon's edges [m].
+        smoothing_cutoff_hz: Low-pass cutoff of the identified joint angles [Hz].
+        iterations: IK iterations per frame.
+        foot_cost: Cost of the sole tasks (the posture task costs 1) [-].
+    """
+
+    com_margin_m: float = Field(default=0.02, ge=0.0, le=0.05)
+    smoothing_cutoff_hz: float = Field(default=6.0, gt=0.0)
+    iterations: int = Field(default=3, ge=1, le=20)
+    foot_cost: float = Field(default=100.0, gt=0.0)
+
+
+def smooth_joint_angles(q: FloatArray, rate_hz: float, cutoff_hz: float) -> FloatArray:
+    """Zero-phase 4th-order Butterworth low-pass of the joint angles (the base is left as is)."""
+    out = q.copy()
+    if q.shape[0] < 16 or cutoff_hz >= 0.5 * rate_hz:
+        return out
+    b, a = butter(2, cutoff_hz / (0.5 * rate_hz))
+    out[:, 7:] = filtfilt(
+        b, a, q[:, 7:], axis=0, padlen=min(3 * max(len(a), len(b)), q.shape[0] - 1)
+    )
+    return out
+
+
+def planted_sole_targets(robot: RobotModel, q: FloatArray) -> dict[str, pin.SE3]:
+    """Each sole at ``q`` put flat on the floor: its x, y and heading kept, z = 0."""
+    data = robot.create_data()
+    targets = {}
+    for side in robot.soles:
+        placement = frame_placement(robot, data, q, f"{side}_sole")
+        heading = float(np.arctan2(placement.rotation[1, 0], placement.rotation[0, 0]))
+        position = placement.translation.copy()
+        position[2] = 0.0
+        targets[side] = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, heading), position)
+    return targets
+
+
+def support_polygon(robot: RobotModel, soles: dict[str, pin.SE3]) -> SupportPolygon:
+    """The support polygon of soles placed at ``soles``."""
+    corners = []
+    for side, sole in robot.soles.items():
+        hx, hy = sole.half_extents_m
+        for dx, dy in ((hx, hy), (hx, -hy), (-hx, hy), (-hx, -hy)):
+            corners.append(soles[side].act(np.array([dx, dy, 0.0]))[:2])
+    return SupportPolygon(np.array(corners))
+
+
+def make_feasible(
+    robot: RobotModel, motion: FloatArray, rate_hz: float, config: FeasibilityConfig | None = None
+) -> FloatArray:
+    """Solve the motion on the real robot, frame by frame.
+
+    Args:
+        robot: The robot model, loads and device as point masses.
+        motion: (frames x nq) the identified motion (on the morphed robot).
+        rate_hz: Frame rate [Hz].
+        config: Costs, margin, smoothing.
+
+    Returns:
+        (frames x nq) configurations of the real robot, soles on the floor.
+    """
+    import pink
+    from pink.limits import ConfigurationLimit, VelocityLimit
+    from pink.tasks import FrameTask, PostureTask
+
+    config = config or FeasibilityConfig()
+    model = robot.pinocchio
+    wanted = smooth_joint_angles(motion, rate_hz, config.smoothing_cutoff_hz)
+    start = wanted[0].copy()
+    start[7:] = np.clip(start[7:], model.lowerPositionLimit[7:], model.upperPositionLimit[7:])
+    soles = planted_sole_targets(robot, start)
+    polygon = support_polygon(robot, soles)
+    configuration = pink.Configuration(model, robot.create_data(), start)
+    feet = []
+    for side, target in soles.items():
+        task = FrameTask(
+            f"{side}_sole", position_cost=config.foot_cost, orientation_cost=config.foot_cost
+        )
+        task.set_target(target)
+        feet.append(task)
+    posture = PostureTask(cost=1.0)
+    position_limit = ConfigurationLimit(model)
+    velocity_limit = VelocityLimit(model)
+    balance = CenterOfMassSupportLimit(polygon, config.com_margin_m)
+
+    def solve(target: FloatArray, dt: float, iterations: int, limits: list[Limit]) -> None:
+        posture.set_target(target)
+        for _ in range(iterations):
+            velocity = pink.solve_ik(
+                configuration, [*feet, posture], dt, solver="daqp", limits=limits
+            )
+            q = pin.integrate(model, configuration.q, velocity * dt)
+            # The QP keeps each step inside the limits up to round-off; do not let it pile up.
+            q[7:] = np.clip(q[7:], model.lowerPositionLimit[7:], model.upperPositionLimit[7:])
+            configuration.update(q)
+
+    # Settle the first frame onto the floor (no velocity limit: this is the start, not a move).
+    solve(wanted[0], 0.05, 40, [position_limit, balance])
+    solved = np.zeros_like(wanted)
+    step = 1.0 / rate_hz / config.iterations
+    for t in range(wanted.shape[0]):
+        solve(wanted[t], step, config.iterations, [position_limit, velocity_limit, balance])
+        solved[t] = configuration.q
+    return solved

@@ -23,7 +23,7 @@ from exobench.retarget.support_polygon import SupportPolygon
 FloatArray = NDArray[np.float64]
 
 
-class CenterOfMassSupportLimit(Limit):
+class CenterOfMassSupportLimit(Limit):  # type: ignore[misc]  # pink is untyped here
     """The CoM kept at least ``margin_m`` inside a support polygon.
 
     Args:

@@ -2,11 +2,12 @@
 
 The identified motion lives on the morphed (stretched) robot. On the real robot, loads and
 device included as point masses, each frame is solved by differential IK (Pink, QP by DAQP):
-the joints follow the identified angles (posture task, low-passed against marker jitter),
-both soles stay flat where they were planted on the floor (high-cost frame tasks), the joint
-position and velocity limits hold (Pink's limits), and where the centre of mass would leave the
-support polygon shrunk by the margin an inequality holds it there (`CenterOfMassSupportLimit`:
-it does nothing while the CoM is well inside, so it never resists a balanced motion).
+the joints follow the identified angles (posture task, low-passed against marker jitter), both
+soles stay flat where they were planted on the floor (high-cost frame tasks), the joint
+position and velocity limits hold (Pink's limits), the centre of mass stays inside the support
+polygon shrunk by the margin (`CenterOfMassSupportLimit`, an inequality: it does nothing while
+the CoM is well inside, so it never resists a balanced motion), and a control barrier keeps the
+links that may touch apart (`SelfCollisionModel`, Pink's self-collision barrier).
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from scipy.signal import butter, filtfilt
 
 from exobench.io.config_file import StrictConfig
 from exobench.retarget.com_support_limit import CenterOfMassSupportLimit
+from exobench.retarget.self_collision import SelfCollisionModel
 from exobench.retarget.support_polygon import SupportPolygon
 from exobench.robot.dynamics import frame_placement
 from exobench.robot.model import RobotModel
@@ -35,12 +37,16 @@ class FeasibilityConfig(StrictConfig):
         smoothing_cutoff_hz: Low-pass cutoff of the identified joint angles [Hz].
         iterations: IK iterations per frame.
         foot_cost: Cost of the sole tasks (the posture task costs 1) [-].
+        self_collision_min_m: Least distance kept between links that may touch [m].
+        self_collision_pairs: How many of the closest pairs the barrier watches per step.
     """
 
     com_margin_m: float = Field(default=0.02, ge=0.0, le=0.05)
     smoothing_cutoff_hz: float = Field(default=6.0, gt=0.0)
     iterations: int = Field(default=3, ge=1, le=20)
     foot_cost: float = Field(default=100.0, gt=0.0)
+    self_collision_min_m: float = Field(default=0.01, ge=0.0, le=0.1)
+    self_collision_pairs: int = Field(default=8, ge=1, le=64)
 
 
 def smooth_joint_angles(q: FloatArray, rate_hz: float, cutoff_hz: float) -> FloatArray:
@@ -79,7 +85,11 @@ def support_polygon(robot: RobotModel, soles: dict[str, pin.SE3]) -> SupportPoly
 
 
 def make_feasible(
-    robot: RobotModel, motion: FloatArray, rate_hz: float, config: FeasibilityConfig | None = None
+    robot: RobotModel,
+    motion: FloatArray,
+    rate_hz: float,
+    config: FeasibilityConfig | None = None,
+    collisions: SelfCollisionModel | None = None,
 ) -> FloatArray:
     """Solve the motion on the real robot, frame by frame.
 
@@ -88,11 +98,13 @@ def make_feasible(
         motion: (frames x nq) the identified motion (on the morphed robot).
         rate_hz: Frame rate [Hz].
         config: Costs, margin, smoothing.
+        collisions: The self-collision model (built from the URDF when None).
 
     Returns:
         (frames x nq) configurations of the real robot, soles on the floor.
     """
     import pink
+    from pink.barriers import SelfCollisionBarrier
     from pink.limits import ConfigurationLimit, VelocityLimit
     from pink.tasks import FrameTask, PostureTask
 
@@ -103,7 +115,18 @@ def make_feasible(
     start[7:] = np.clip(start[7:], model.lowerPositionLimit[7:], model.upperPositionLimit[7:])
     soles = planted_sole_targets(robot, start)
     polygon = support_polygon(robot, soles)
-    configuration = pink.Configuration(model, robot.create_data(), start)
+    collisions = collisions or SelfCollisionModel(robot)
+    configuration = pink.Configuration(
+        model,
+        robot.create_data(),
+        start,
+        collision_model=collisions.geometry,
+        collision_data=collisions.geometry.createData(),
+    )
+    barrier = SelfCollisionBarrier(
+        n_collision_pairs=min(config.self_collision_pairs, collisions.pair_count),
+        d_min=config.self_collision_min_m,
+    )
     feet = []
     for side, target in soles.items():
         task = FrameTask(
@@ -120,7 +143,12 @@ def make_feasible(
         posture.set_target(target)
         for _ in range(iterations):
             velocity = pink.solve_ik(
-                configuration, [*feet, posture], dt, solver="daqp", limits=limits
+                configuration,
+                [*feet, posture],
+                dt,
+                solver="daqp",
+                limits=limits,
+                barriers=[barrier],
             )
             q = pin.integrate(model, configuration.q, velocity * dt)
             # The QP keeps each step inside the limits up to round-off; do not let it pile up.

@@ -1,0 +1,120 @@
+"""The robot's self-collision model: convex hulls of its collision meshes, the pairs that count.
+
+The URDF's collision meshes are loaded by Pinocchio and replaced by their convex hulls (coal's
+GJK on convex shapes is about a hundred times faster than on triangle soups, and a hull is a
+safe envelope of its mesh). A pair counts unless its links are neighbours — one joint placement
+of nonzero length apart, co-located joints such as a 3-axis hip counted as one — or already
+touch in the standing posture (the way an SRDF disables the pairs that always touch).
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+
+from exobench.errors import RobotModelError
+from exobench.robot.model import RobotModel
+from exobench.robot.standing_posture import solve_standing_posture
+
+FloatArray = NDArray[np.float64]
+
+TOUCHING_AT_REST_M = 0.005
+"""Pairs closer than this in the standing posture are taken as touching by design [m]."""
+
+
+@dataclass(frozen=True)
+class ClosestPair:
+    """The closest pair of links in a configuration.
+
+    Attributes:
+        distance_m: Their distance, negative when the hulls overlap [m].
+        links: The two collision bodies.
+    """
+
+    distance_m: float
+    links: tuple[str, str]
+
+
+def _ancestors(model: pin.Model, joint: int) -> list[int]:
+    chain = [joint]
+    while joint > 0:
+        joint = int(model.parents[joint])
+        chain.append(joint)
+    return chain
+
+
+def link_distance(model: pin.Model, a: int, b: int) -> int:
+    """Number of joint placements of nonzero length between the links of joints ``a``, ``b``."""
+    up_a, up_b = _ancestors(model, a), _ancestors(model, b)
+    common = next(j for j in up_a if j in up_b)
+    path = up_a[: up_a.index(common)] + up_b[: up_b.index(common)]
+    return sum(1 for j in path if np.linalg.norm(model.jointPlacements[j].translation) > 1e-6)
+
+
+class SelfCollisionModel:
+    """The robot's collision hulls and the pairs that are checked.
+
+    Args:
+        robot: The robot model.
+
+    Raises:
+        RobotModelError: If the URDF has no collision geometry.
+    """
+
+    def __init__(self, robot: RobotModel) -> None:
+        model = robot.pinocchio
+        description = robot.description
+        dirs = [str(p.parent) for p in description.package_dirs.values()]
+        dirs += [str(p) for p in description.package_dirs.values()]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            geometry = pin.buildGeomFromUrdf(
+                model, str(robot.urdf_path), pin.GeometryType.COLLISION, dirs
+            )
+        if geometry.ngeoms == 0:
+            raise RobotModelError(
+                f"{description.name}'s URDF has no collision geometry",
+                hint="self-collision needs <collision> elements in the URDF",
+            )
+        for item in geometry.geometryObjects:
+            shape = item.geometry
+            if hasattr(shape, "buildConvexHull"):
+                shape.buildConvexHull(True, "Qt")
+                item.geometry = shape.convex
+        objects = geometry.geometryObjects
+        for i in range(geometry.ngeoms):
+            for j in range(i + 1, geometry.ngeoms):
+                if link_distance(model, objects[i].parentJoint, objects[j].parentJoint) >= 2:
+                    geometry.addCollisionPair(pin.CollisionPair(i, j))
+        self.model = model
+        self.geometry = geometry
+        self.data = model.createData()
+        self.geometry_data = geometry.createData()
+        rest = self.distances(solve_standing_posture(robot).q)
+        for index in sorted(np.flatnonzero(rest < TOUCHING_AT_REST_M), reverse=True):
+            geometry.removeCollisionPair(geometry.collisionPairs[int(index)])
+        self.geometry_data = geometry.createData()
+
+    @property
+    def pair_count(self) -> int:
+        """Number of pairs checked."""
+        return len(self.geometry.collisionPairs)
+
+    def distances(self, q: FloatArray) -> FloatArray:
+        """Distance of every checked pair at ``q`` [m] (negative: overlapping hulls)."""
+        pin.computeDistances(self.model, self.data, self.geometry, self.geometry_data, q)
+        return np.array([r.min_distance for r in self.geometry_data.distanceResults])
+
+    def closest(self, q: FloatArray) -> ClosestPair:
+        """The closest checked pair at ``q``."""
+        distances = self.distances(q)
+        index = int(np.argmin(distances))
+        pair = self.geometry.collisionPairs[index]
+        objects = self.geometry.geometryObjects
+        return ClosestPair(
+            float(distances[index]), (objects[pair.first].name, objects[pair.second].name)
+        )

@@ -12,6 +12,8 @@ links that may touch apart (`SelfCollisionModel`, Pink's self-collision barrier)
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
@@ -24,6 +26,7 @@ from exobench.retarget.com_support_limit import CenterOfMassSupportLimit
 from exobench.retarget.self_collision import SelfCollisionModel
 from exobench.retarget.support_polygon import SupportPolygon
 from exobench.robot.dynamics import frame_placement
+from exobench.robot.floating_base import configuration_with_foot_fixed
 from exobench.robot.model import RobotModel
 
 FloatArray = NDArray[np.float64]
@@ -35,14 +38,18 @@ class FeasibilityConfig(StrictConfig):
     Attributes:
         com_margin_m: Least distance of the CoM from the support polygon's edges [m].
         smoothing_cutoff_hz: Low-pass cutoff of the identified joint angles [Hz].
+        output_cutoff_hz: Low-pass cutoff of the solved joint angles [Hz]: the per-frame QPs
+            chatter where a limit or the barrier engages, and a ZMP from differentiated angles
+            shows it; lifting moves below it.
         iterations: IK iterations per frame.
         foot_cost: Cost of the sole tasks (the posture task costs 1) [-].
         self_collision_min_m: Least distance kept between links that may touch [m].
         self_collision_pairs: How many of the closest pairs the barrier watches per step.
     """
 
-    com_margin_m: float = Field(default=0.02, ge=0.0, le=0.05)
+    com_margin_m: float = Field(default=0.025, ge=0.0, le=0.05)
     smoothing_cutoff_hz: float = Field(default=6.0, gt=0.0)
+    output_cutoff_hz: float = Field(default=2.0, gt=0.0)
     iterations: int = Field(default=3, ge=1, le=20)
     foot_cost: float = Field(default=100.0, gt=0.0)
     self_collision_min_m: float = Field(default=0.01, ge=0.0, le=0.1)
@@ -84,13 +91,28 @@ def support_polygon(robot: RobotModel, soles: dict[str, pin.SE3]) -> SupportPoly
     return SupportPolygon(np.array(corners))
 
 
+@dataclass(frozen=True)
+class FeasibleMotion:
+    """The motion on the real robot.
+
+    Attributes:
+        q: (frames x nq) configurations.
+        soles: Where the soles are planted.
+        polygon: Their support polygon.
+    """
+
+    q: FloatArray
+    soles: dict[str, pin.SE3]
+    polygon: SupportPolygon
+
+
 def make_feasible(
     robot: RobotModel,
     motion: FloatArray,
     rate_hz: float,
     config: FeasibilityConfig | None = None,
     collisions: SelfCollisionModel | None = None,
-) -> FloatArray:
+) -> FeasibleMotion:
     """Solve the motion on the real robot, frame by frame.
 
     Args:
@@ -101,7 +123,7 @@ def make_feasible(
         collisions: The self-collision model (built from the URDF when None).
 
     Returns:
-        (frames x nq) configurations of the real robot, soles on the floor.
+        The configurations of the real robot, soles on the floor, and where they stand.
     """
     import pink
     from pink.barriers import SelfCollisionBarrier
@@ -162,4 +184,17 @@ def make_feasible(
     for t in range(wanted.shape[0]):
         solve(wanted[t], step, config.iterations, [position_limit, velocity_limit, balance])
         solved[t] = configuration.q
-    return solved
+    # The QPs' chatter out (zero phase), the joints back in their limits, and the base where
+    # the right sole stays planted.
+    smoothed = smooth_joint_angles(solved, rate_hz, config.output_cutoff_hz)
+    lower, upper = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
+    anchor = next(iter(soles))
+    final = np.array(
+        [
+            configuration_with_foot_fixed(
+                robot, np.clip(q[7:], lower, upper), f"{anchor}_sole", soles[anchor]
+            )
+            for q in smoothed
+        ]
+    )
+    return FeasibleMotion(final, soles, polygon)

@@ -1,0 +1,237 @@
+"""`retarget_markers`: a human marker recording in, a feasible robot joint trajectory out.
+
+1. The recording's markers are mapped to landmarks on the robot (`MarkerMap`).
+2. The morphing and the motion are identified together (`identify_morphing`).
+3. The motion is made feasible on the real robot with the load and the device as point masses
+   (`make_feasible`): planted soles, limits, CoM margin, no self-collision.
+4. Its feasibility is measured (`assess_motion`). Where only the model's ZMP leaves the support
+   polygon, the motion is too fast for the robot's balance at the person's pace: it is slowed
+   by the smallest factor that brings the ZMP inside (`time_scale`), and the verdict says so.
+   Anything else that fails is named in the verdict with the frames and times where it does.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+from pydantic import Field
+
+from exobench.errors import RetargetError
+from exobench.io.config_file import StrictConfig
+from exobench.io.marker_data import MarkerData
+from exobench.motion.trajectory import JointTrajectory
+from exobench.retarget.feasibility import FeasibilityConfig, FeasibleMotion, make_feasible
+from exobench.retarget.identification import IdentificationResult, identify_morphing
+from exobench.retarget.marker_map import load_marker_map
+from exobench.retarget.morphed_model import marker_sites
+from exobench.retarget.motion_quality import MotionQuality, assess_motion
+from exobench.retarget.segments import JVRC1_SEGMENTS
+from exobench.retarget.self_collision import SelfCollisionModel
+from exobench.robot.model import RobotModel
+
+FloatArray = NDArray[np.float64]
+
+TIME_SCALES = (1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0)
+"""The slow-downs tried when the ZMP leaves the polygon at the person's pace [-]."""
+
+
+class RetargetConfig(StrictConfig):
+    """How a recording is put on the robot.
+
+    Attributes:
+        marker_map: A YAML marker map (null: the built-in Plug-in-Gait-like set).
+        frame_step: Use every n-th frame of the recording.
+        feasibility: The feasibility stage.
+        com_margin_min_m: Least CoM margin the verdict accepts [m].
+        zmp_margin_min_m: Least ZMP margin the verdict accepts [m].
+        foot_slip_max_m: Largest planted-sole slip the verdict accepts [m].
+        self_collision_min_m: Least link distance the verdict accepts [m].
+        marker_rms_max_m: Largest marker RMS after morphing the verdict accepts [m].
+    """
+
+    marker_map: Path | None = None
+    frame_step: int = Field(default=1, ge=1, le=20)
+    feasibility: FeasibilityConfig = FeasibilityConfig()
+    com_margin_min_m: float = Field(default=0.01, ge=0.0)
+    zmp_margin_min_m: float = Field(default=0.01, ge=0.0)
+    foot_slip_max_m: float = Field(default=0.002, gt=0.0)
+    self_collision_min_m: float = Field(default=0.0, ge=0.0)
+    marker_rms_max_m: float = Field(default=0.02, gt=0.0)
+
+
+@dataclass(frozen=True)
+class RetargetResult:
+    """A retargeted recording.
+
+    Attributes:
+        trajectory: The robot's joint trajectory (at the retimed pace).
+        motion: The feasible motion (base included) on the real robot.
+        identification: The morphing and the motion on the morphed robot.
+        quality: The feasibility figures at the retimed pace.
+        quality_at_recorded_pace: The same at the person's pace.
+        marker_names: The recording's markers used, in site order.
+        markers_m: (frames x markers x 3) their positions at the frames used [m].
+        rate_hz: Frame rate of the frames used, at the person's pace [Hz].
+        time_scale: How much slower than the person the robot moves [-].
+        problems: What keeps the motion from being feasible (empty: feasible).
+    """
+
+    trajectory: JointTrajectory
+    motion: FeasibleMotion
+    identification: IdentificationResult
+    quality: MotionQuality
+    quality_at_recorded_pace: MotionQuality
+    marker_names: tuple[str, ...]
+    markers_m: FloatArray
+    rate_hz: float
+    time_scale: float
+    problems: tuple[str, ...]
+
+    @property
+    def verdict(self) -> str:
+        """``ok``, or what keeps the motion from being feasible."""
+        return "ok" if not self.problems else "; ".join(self.problems)
+
+
+def _start_configuration(robot: RobotModel, links: list[str], first: FloatArray) -> FloatArray:
+    """The robot at rest with its base where the recording's pelvis markers start."""
+    q0: FloatArray = np.asarray(pin.neutral(robot.pinocchio), dtype=float)
+    pelvis_link = robot.description.frames.get("pelvis", "")
+    pelvis = [k for k, link in enumerate(links) if link == pelvis_link]
+    seen = [k for k in pelvis if np.all(np.isfinite(first[k]))]
+    chosen = seen or [k for k in range(len(links)) if np.all(np.isfinite(first[k]))]
+    if not chosen:
+        raise RetargetError("the recording's first frame has no marker")
+    q0[:3] = np.mean(first[chosen], axis=0)
+    return q0
+
+
+def _problems(
+    quality: MotionQuality,
+    identification: IdentificationResult,
+    config: RetargetConfig,
+    rate_hz: float,
+    time_scale: float | None,
+) -> list[str]:
+    def at(name: str) -> str:
+        frame = quality.worst_frame[name]
+        return f"frame {frame}, t = {frame / rate_hz:.2f} s"
+
+    problems = []
+    if identification.marker_rms_m > config.marker_rms_max_m:
+        problems.append(
+            f"the markers fit the morphed robot to {100 * identification.marker_rms_m:.1f} cm RMS "
+            f"(more than {100 * config.marker_rms_max_m:.1f} cm): check the marker map"
+        )
+    if quality.limit_violations:
+        problems.append(
+            f"{quality.limit_violations} joint samples beyond their limits ({at('limits')})"
+        )
+    if quality.velocity_violations:
+        problems.append(
+            f"{quality.velocity_violations} joint samples faster than their limits "
+            f"({at('velocity')})"
+        )
+    if quality.com_margin_min_m < config.com_margin_min_m:
+        problems.append(
+            f"the centre of mass comes within {100 * quality.com_margin_min_m:.1f} cm of the "
+            f"support polygon's edge ({at('com_margin')}; "
+            f"margin {100 * config.com_margin_min_m:.1f} cm)"
+        )
+    if time_scale is None:
+        problems.append(
+            f"the ZMP leaves the support polygon by {-100 * quality.zmp_margin_min_m:.1f} cm even "
+            f"at {TIME_SCALES[-1]:g} times slower ({at('zmp_margin')})"
+        )
+    if quality.foot_slip_max_m > config.foot_slip_max_m:
+        problems.append(
+            f"a planted sole slides {1000 * quality.foot_slip_max_m:.1f} mm ({at('foot_slip')})"
+        )
+    if quality.self_collision_min_m < config.self_collision_min_m:
+        a, b = quality.closest_links
+        problems.append(
+            f"{a} and {b} collide ({1000 * quality.self_collision_min_m:.1f} mm, "
+            f"{at('self_collision')})"
+        )
+    return problems
+
+
+def retarget_markers(
+    markers: MarkerData,
+    robot: RobotModel,
+    config: RetargetConfig | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> RetargetResult:
+    """Put a marker recording on the robot.
+
+    Args:
+        markers: The recording (laboratory frame z up, as exobench's readers give it).
+        robot: The robot model, the load and the device as point masses.
+        config: The retargeting.
+        progress: Called with a line of text at each stage.
+
+    Returns:
+        The robot's trajectory, the morphing, the feasibility figures and the verdict.
+
+    Raises:
+        MarkerMapError: If a marker cannot be placed on the robot.
+        RetargetError: If the recording has too few frames or no marker.
+    """
+    config = config or RetargetConfig()
+    say = progress or (lambda _: None)
+    landmarks = load_marker_map(config.marker_map).landmarks(markers.names)
+    if len(landmarks) < 3:
+        raise RetargetError(
+            f"only {len(landmarks)} of the recording's markers are on the body",
+            hint="map more markers to landmarks (see the marker map format in docs/retarget.md)",
+        )
+    model = robot.pinocchio
+    sites = marker_sites(model, landmarks, JVRC1_SEGMENTS)
+    order = [markers.names.index(site.name) for site in sites]
+    positions = markers.positions_m[:: config.frame_step][:, order]
+    rate = markers.rate_hz / config.frame_step
+    if positions.shape[0] < 4:
+        raise RetargetError(f"the recording has {positions.shape[0]} frames; at least 4 are needed")
+    q0 = _start_configuration(robot, [s.link for s in sites], positions[0])
+    say(f"identifying the morphing and the motion ({positions.shape[0]} frames)")
+    identification = identify_morphing(
+        model, sites, JVRC1_SEGMENTS, positions, q0, landmarks, progress=say
+    )
+    say("making the motion feasible on the robot")
+    collisions = SelfCollisionModel(robot)
+    feasible = make_feasible(robot, identification.fit.q, rate, config.feasibility, collisions)
+    say("measuring its feasibility")
+    recorded = assess_motion(robot, feasible.q, rate, feasible.soles, feasible.polygon, collisions)
+    quality, time_scale = recorded, None
+    for scale in TIME_SCALES:
+        quality = (
+            recorded
+            if scale == 1.0
+            else assess_motion(
+                robot, feasible.q, rate / scale, feasible.soles, feasible.polygon, collisions
+            )
+        )
+        if quality.zmp_margin_min_m >= config.zmp_margin_min_m:
+            time_scale = scale
+            break
+    problems = _problems(quality, identification, config, rate / (time_scale or 1.0), time_scale)
+    scale = time_scale or 1.0
+    times = markers.first_time_s + scale * np.arange(feasible.q.shape[0]) / rate
+    trajectory = JointTrajectory(times - times[0], robot.joint_names, feasible.q[:, 7:])
+    return RetargetResult(
+        trajectory=trajectory,
+        motion=feasible,
+        identification=identification,
+        quality=quality,
+        quality_at_recorded_pace=recorded,
+        marker_names=tuple(site.name for site in sites),
+        markers_m=positions,
+        rate_hz=rate,
+        time_scale=scale,
+        problems=tuple(problems),
+    )

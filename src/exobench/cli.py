@@ -10,6 +10,7 @@ import argparse
 import json
 import sys
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -254,6 +255,56 @@ def _cmd_human_analyze(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_retarget(args: argparse.Namespace) -> int:
+    import time
+
+    from exobench.io.run_directory import check_new_run_directory, run_directory
+    from exobench.retarget.outputs import write_retarget
+    from exobench.retarget.recording import file_recording, session_recording
+    from exobench.retarget.retargeting import RetargetConfig, retarget_markers
+    from exobench.retarget.robot_loads import WornDeviceMass, robot_load_kg, with_load_and_device
+    from exobench.robot.robot_config import RobotConfig
+
+    if args.input.suffix.lower() in (".yaml", ".yml"):
+        if args.trial is None:
+            raise ConfigError(
+                f"{args.input} is a session: say which trial", hint="add --trial NAME"
+            )
+        recording = session_recording(args.input, args.trial)
+    else:
+        if args.trial is not None:
+            raise ConfigError("--trial is for a session.yaml", hint="drop --trial for a recording")
+        recording = file_recording(
+            args.input, args.load_kg or 0.0, args.device, args.person_mass_kg
+        )
+    if args.load_kg is not None:
+        recording = replace(recording, load_kg=args.load_kg)
+    config = RetargetConfig(marker_map=args.markers, frame_step=args.frame_step)
+    check_new_run_directory(args.out, args.overwrite)
+    robot = RobotConfig().load(False, 0.0)
+    load = robot_load_kg(recording.load_kg, recording.person_mass_kg, robot.total_mass_kg)
+    device = WornDeviceMass() if recording.device or args.device else None
+    loaded = with_load_and_device(robot, load, device)
+    start = time.perf_counter()
+    result = retarget_markers(recording.markers, loaded, config, None if args.quiet else _say)
+    wall = time.perf_counter() - start
+    source = {
+        "input": str(args.input),
+        "trial": recording.name,
+        "person_load_kg": recording.load_kg,
+        "robot_load_kg": load,
+        "device": device is not None,
+        "frames_per_s": result.quality.frames / wall,
+    }
+    with run_directory(args.out, args.overwrite) as folder:
+        summary = write_retarget(folder, result, loaded, source)
+    keys = ("frames", "marker_rms_m", "com_margin_min_m", "zmp_margin_min_m", "time_scale")
+    print(json.dumps({k: summary[k] for k in keys}))
+    print(f"verdict: {summary['verdict']}")
+    print(f"run directory: {args.out}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``exobench`` command."""
     parser = argparse.ArgumentParser(
@@ -378,6 +429,26 @@ def build_parser() -> argparse.ArgumentParser:
     analyze.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
     analyze.add_argument("--quiet", action="store_true", help="no progress lines")
     analyze.set_defaults(handler=_cmd_human_analyze)
+
+    retarget = commands.add_parser(
+        "retarget",
+        help="put a person's marker recording on the robot (morphing, balance, limits)",
+        description="Retarget a human trial to the robot: the morphing (segment scales, marker "
+        "offsets) identified with the motion, then made feasible on the robot carrying the "
+        "load and the device (planted soles, CoM and ZMP margins, limits, no self-collision). "
+        "Writes trajectory.csv, summary.json, person_and_robot.png and balance.png.",
+    )
+    retarget.add_argument("input", type=Path, help="a session.yaml (with --trial) or a C3D/TRC")
+    retarget.add_argument("--trial", help="the session's trial to retarget")
+    retarget.add_argument("--markers", type=Path, help="a YAML marker map (docs/retarget.md)")
+    retarget.add_argument("--load-kg", type=float, help="the load the person held [kg]")
+    retarget.add_argument("--person-mass-kg", type=float, help="the person's mass [kg]")
+    retarget.add_argument("--device", action="store_true", help="the robot wears the device")
+    retarget.add_argument("--frame-step", type=int, default=1, help="use every n-th frame")
+    retarget.add_argument("--out", type=Path, required=True, help="run directory to create")
+    retarget.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
+    retarget.add_argument("--quiet", action="store_true", help="no progress lines")
+    retarget.set_defaults(handler=_cmd_retarget)
 
     report = commands.add_parser("report", help="rebuild the HTML report of an evaluation")
     report.add_argument("folder", type=Path, help="the evaluation's run directory")

@@ -13,6 +13,7 @@ links that may touch apart (`SelfCollisionModel`, Pink's self-collision barrier)
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -21,6 +22,7 @@ from pink.limits import Limit
 from pydantic import Field
 from scipy.signal import butter, filtfilt
 
+from exobench.errors import RetargetError
 from exobench.io.config_file import StrictConfig
 from exobench.retarget.com_support_limit import CenterOfMassSupportLimit
 from exobench.retarget.self_collision import SelfCollisionModel
@@ -28,6 +30,7 @@ from exobench.retarget.support_polygon import SupportPolygon
 from exobench.robot.dynamics import frame_placement
 from exobench.robot.floating_base import configuration_with_foot_fixed
 from exobench.robot.model import RobotModel
+from exobench.robot.standing_posture import solve_standing_posture
 
 FloatArray = NDArray[np.float64]
 
@@ -127,16 +130,23 @@ def make_feasible(
     """
     import pink
     from pink.barriers import SelfCollisionBarrier
+    from pink.exceptions import NoSolutionFound
     from pink.limits import ConfigurationLimit, VelocityLimit
     from pink.tasks import FrameTask, PostureTask
 
     config = config or FeasibilityConfig()
     model = robot.pinocchio
     wanted = smooth_joint_angles(motion, rate_hz, config.smoothing_cutoff_hz)
-    start = wanted[0].copy()
-    start[7:] = np.clip(start[7:], model.lowerPositionLimit[7:], model.upperPositionLimit[7:])
-    soles = planted_sole_targets(robot, start)
+    first = wanted[0].copy()
+    first[7:] = np.clip(first[7:], model.lowerPositionLimit[7:], model.upperPositionLimit[7:])
+    soles = planted_sole_targets(robot, first)
     polygon = support_polygon(robot, soles)
+    # The settling starts from the robot's own standing posture on those soles, outside every
+    # collision hull, so that the barrier holds from the first step (a person's arms may rest
+    # where the robot's hulls overlap, and a barrier cannot lead out of an overlap).
+    anchor = next(iter(soles))
+    standing = solve_standing_posture(robot).joint_positions
+    start = configuration_with_foot_fixed(robot, standing, f"{anchor}_sole", soles[anchor])
     collisions = collisions or SelfCollisionModel(robot)
     configuration = pink.Configuration(
         model,
@@ -145,8 +155,12 @@ def make_feasible(
         collision_model=collisions.geometry,
         collision_data=collisions.geometry.createData(),
     )
+    # A gain of γ [1/s] lets a pair approach its minimum distance no faster than e^{−γt}, and
+    # pushes a pair that starts too close apart at that rate: 50 /s recovers a third of the
+    # way per 6.7 ms step (the person's arms may rest where the robot's hulls overlap).
     barrier = SelfCollisionBarrier(
         n_collision_pairs=min(config.self_collision_pairs, collisions.pair_count),
+        gain=50.0,
         d_min=config.self_collision_min_m,
     )
     feet = []
@@ -161,24 +175,45 @@ def make_feasible(
     velocity_limit = VelocityLimit(model)
     balance = CenterOfMassSupportLimit(polygon, config.com_margin_m)
 
+    def step_velocity(dt: float, limits: list[Limit]) -> FloatArray:
+        # Where the constraints cannot all hold in one step (the CoM too far out for the
+        # joints' speed, a barrier against a limit), the softest ones yield in turn: first the
+        # barrier, then the balance inequality. The quality check then reports what failed.
+        attempts: list[tuple[list[Limit], list[Any]]] = [
+            (limits, [barrier]),
+            (limits, []),
+            ([lim for lim in limits if lim is not balance], []),
+        ]
+        for chosen, barriers in attempts:
+            try:
+                return np.asarray(
+                    pink.solve_ik(
+                        configuration,
+                        [*feet, posture],
+                        dt,
+                        solver="daqp",
+                        limits=chosen,
+                        barriers=barriers,
+                    )
+                )
+            except NoSolutionFound:
+                continue
+        raise RetargetError(
+            "the robot's limits leave no motion that keeps its soles planted",
+            hint="check the recording's frame rate and units",
+        )
+
     def solve(target: FloatArray, dt: float, iterations: int, limits: list[Limit]) -> None:
         posture.set_target(target)
         for _ in range(iterations):
-            velocity = pink.solve_ik(
-                configuration,
-                [*feet, posture],
-                dt,
-                solver="daqp",
-                limits=limits,
-                barriers=[barrier],
-            )
+            velocity = step_velocity(dt, limits)
             q = pin.integrate(model, configuration.q, velocity * dt)
             # The QP keeps each step inside the limits up to round-off; do not let it pile up.
             q[7:] = np.clip(q[7:], model.lowerPositionLimit[7:], model.upperPositionLimit[7:])
             configuration.update(q)
 
     # Settle the first frame onto the floor (no velocity limit: this is the start, not a move).
-    solve(wanted[0], 0.05, 40, [position_limit, balance])
+    solve(wanted[0], 0.01, 100, [position_limit, balance])
     solved = np.zeros_like(wanted)
     step = 1.0 / rate_hz / config.iterations
     for t in range(wanted.shape[0]):
@@ -188,7 +223,6 @@ def make_feasible(
     # the right sole stays planted.
     smoothed = smooth_joint_angles(solved, rate_hz, config.output_cutoff_hz)
     lower, upper = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
-    anchor = next(iter(soles))
     final = np.array(
         [
             configuration_with_foot_fixed(

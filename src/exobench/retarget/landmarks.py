@@ -43,7 +43,7 @@ def _sided(side: str, sign: float) -> dict[str, RobotLandmark]:
         f"{s}TIB": RobotLandmark(f"{s}_KNEE_S", (0.02, sign * 0.06, -0.18)),
         f"{s}ANK": RobotLandmark(f"{s}_KNEE_S", (0.04, sign * 0.05, -0.357)),
         f"{s}HEE": RobotLandmark(f"{s}_ANKLE_P_S", (-0.08, 0.0, -0.07)),
-        f"{s}TOE": RobotLandmark(f"{s}_ANKLE_P_S", (0.13, 0.0, -0.07)),
+        f"{s}TOE": RobotLandmark(f"{s}_ANKLE_P_S", (0.13, 0.0, -0.055)),
     }
 
 

@@ -130,5 +130,10 @@ def test_bench_writes_the_figures(tmp_path, capsys):
     out = tmp_path / "bench.json"
     assert main(["bench", "--out", str(out)]) == 0
     figures = json.loads(out.read_text())
-    for key in ("mujoco_step_us", "pinocchio_rnea_us", "stand_realtime_factor"):
+    for key in (
+        "mujoco_step_us",
+        "pinocchio_rnea_us",
+        "stand_realtime_factor",
+        "retarget_frames_per_s",
+    ):
         assert figures[key] > 0

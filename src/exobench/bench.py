@@ -133,6 +133,35 @@ def demo_timing() -> dict[str, float]:
     }
 
 
+def retarget_frames_per_s() -> dict[str, float]:
+    """Frames per second of `exobench retarget` on the synthetic stoop lift (one core).
+
+    The whole chain per frame: identification, feasibility, quality; 500 frames at 100 Hz.
+    """
+    from exobench.human.synthetic import SyntheticSubjectConfig, write_synthetic_session
+    from exobench.retarget.recording import session_recording
+    from exobench.retarget.retargeting import retarget_markers
+    from exobench.retarget.robot_loads import WornDeviceMass, robot_load_kg, with_load_and_device
+
+    with tempfile.TemporaryDirectory(prefix="exobench-bench-") as tmp:
+        folder = Path(tmp)
+        write_synthetic_session(
+            folder, SyntheticSubjectConfig(loads_kg=(10.0,), styles=("stoop",), repetitions=1)
+        )
+        recording = session_recording(folder / "session.yaml", "stoop_10kg_device")
+    robot = load_robot_model()
+    load = robot_load_kg(recording.load_kg, recording.person_mass_kg, robot.total_mass_kg)
+    loaded = with_load_and_device(robot, load, WornDeviceMass())
+    with threadpool_limits(limits=1):
+        start = time.perf_counter()
+        result = retarget_markers(recording.markers, loaded)
+        wall = time.perf_counter() - start
+    return {
+        "retarget_frames_per_s": result.quality.frames / wall,
+        "retarget_frames": float(result.quality.frames),
+    }
+
+
 def run_bench() -> dict[str, Any]:
     """All figures, with the machine they were measured on."""
     return {
@@ -151,5 +180,6 @@ def run_bench() -> dict[str, Any]:
         "hold_pneumatic_realtime_factor": hold_realtime_factor(),
         **control_step_us(),
         "vector_field_query_us": vector_field_query_us(),
+        **retarget_frames_per_s(),
         **demo_timing(),
     }

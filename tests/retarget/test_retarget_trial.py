@@ -98,3 +98,17 @@ def test_bad_inputs_are_one_line_and_write_nothing(session, tmp_path, capsys):
     assert main(["retarget", str(text), "--out", str(out)]) == 2
     assert "neither a C3D nor a TRC" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_a_person_who_steps_is_named_in_the_verdict():
+    from exobench.retarget.retargeting import moving_feet
+
+    frames = 50
+    positions = np.zeros((frames, 4, 3))
+    positions[:, 0, 0] = np.linspace(0.0, 0.3, frames)  # RHEE walks 30 cm forward
+    positions[:, 1, 0] = 0.2  # RTOE still
+    positions[:, 2, 2] = np.linspace(0.0, 0.5, frames)  # LHEE lifted, not moved on the floor
+    positions[10, 3] = np.nan  # LTOE with a gap
+    moved = moving_feet(("RHEE", "RTOE", "LHEE", "LTOE"), positions, 0.03)
+    assert list(moved) == ["right"]
+    assert moved["right"][0] == pytest.approx(0.3) and moved["right"][1] == frames - 1

@@ -52,6 +52,8 @@ class RetargetConfig(StrictConfig):
         foot_slip_max_m: Largest planted-sole slip the verdict accepts [m].
         self_collision_min_m: Least link distance the verdict accepts [m].
         marker_rms_max_m: Largest marker RMS after morphing the verdict accepts [m].
+        planted_foot_max_m: How far the person's heel or toe marker may move on the floor for
+            the foot to count as planted [m].
     """
 
     marker_map: Path | None = None
@@ -62,6 +64,7 @@ class RetargetConfig(StrictConfig):
     foot_slip_max_m: float = Field(default=0.002, gt=0.0)
     self_collision_min_m: float = Field(default=0.0, ge=0.0)
     marker_rms_max_m: float = Field(default=0.02, gt=0.0)
+    planted_foot_max_m: float = Field(default=0.03, gt=0.0)
 
 
 @dataclass(frozen=True)
@@ -111,12 +114,39 @@ def _start_configuration(robot: RobotModel, links: list[str], first: FloatArray)
     return q0
 
 
+def moving_feet(
+    names: tuple[str, ...], positions: FloatArray, tolerance_m: float
+) -> dict[str, tuple[float, int]]:
+    """Feet whose heel or toe marker moves on the floor farther than ``tolerance_m``.
+
+    Returns:
+        For each such side (``right``, ``left``): the largest displacement [m] and its frame.
+    """
+    moved: dict[str, tuple[float, int]] = {}
+    for side, prefix in (("right", "R"), ("left", "L")):
+        worst, frame = 0.0, 0
+        for marker in (f"{prefix}HEE", f"{prefix}TOE"):
+            if marker not in names:
+                continue
+            track = positions[:, names.index(marker), :2]
+            seen = np.flatnonzero(np.all(np.isfinite(track), axis=1))
+            if seen.size < 2:
+                continue
+            distance = np.linalg.norm(track[seen] - track[seen[0]], axis=1)
+            if distance.max() > worst:
+                worst, frame = float(distance.max()), int(seen[np.argmax(distance)])
+        if worst > tolerance_m:
+            moved[side] = (worst, frame)
+    return moved
+
+
 def _problems(
     quality: MotionQuality,
     identification: IdentificationResult,
     config: RetargetConfig,
     rate_hz: float,
     time_scale: float | None,
+    feet_moved: dict[str, tuple[float, int]],
 ) -> list[str]:
     def at(name: str) -> str:
         frame = quality.worst_frame[name]
@@ -144,9 +174,21 @@ def _problems(
             f"margin {100 * config.com_margin_min_m:.1f} cm)"
         )
     if time_scale is None:
+        margin = quality.zmp_margin_min_m
+        where = (
+            f"leaves the support polygon by {-100 * margin:.1f} cm"
+            if margin < 0
+            else f"comes within {100 * margin:.1f} cm of its edge (margin "
+            f"{100 * config.zmp_margin_min_m:.1f} cm)"
+        )
         problems.append(
-            f"the ZMP leaves the support polygon by {-100 * quality.zmp_margin_min_m:.1f} cm even "
-            f"at {TIME_SCALES[-1]:g} times slower ({at('zmp_margin')})"
+            f"the ZMP {where} even at {TIME_SCALES[-1]:g} times slower ({at('zmp_margin')})"
+        )
+    for side, (moved, frame) in feet_moved.items():
+        problems.append(
+            f"the person's {side} foot moves {100 * moved:.0f} cm from where it stood (frame "
+            f"{frame}, t = {frame / rate_hz:.2f} s): the robot keeps both soles planted and "
+            "cannot step"
         )
     if quality.foot_slip_max_m > config.foot_slip_max_m:
         problems.append(
@@ -219,7 +261,8 @@ def retarget_markers(
         if quality.zmp_margin_min_m >= config.zmp_margin_min_m:
             time_scale = scale
             break
-    problems = _problems(quality, identification, config, rate / (time_scale or 1.0), time_scale)
+    moved = moving_feet(tuple(site.name for site in sites), positions, config.planted_foot_max_m)
+    problems = _problems(quality, identification, config, rate, time_scale, moved)
     scale = time_scale or 1.0
     times = markers.first_time_s + scale * np.arange(feasible.q.shape[0]) / rate
     trajectory = JointTrajectory(times - times[0], robot.joint_names, feasible.q[:, 7:])

@@ -7,6 +7,7 @@ import pytest
 from exobench.errors import MarkerMapError, RobotModelError
 from exobench.retarget.landmarks import JVRC1_LANDMARKS, RobotLandmark
 from exobench.retarget.morphed_model import (
+    MarkerPositionTerms,
     MorphedModel,
     Morphing,
     marker_position_terms,
@@ -44,6 +45,21 @@ def test_markers_are_linear_in_scales_and_offsets(jvrc):
             ]
         )
         np.testing.assert_allclose(linear, morphed.marker_positions(q), atol=1e-12)
+
+
+def test_vectorized_terms_equal_the_joint_by_joint_ones(jvrc):
+    model = jvrc.pinocchio
+    rng = np.random.default_rng(7)
+    sites = marker_sites(model, JVRC1_LANDMARKS, JVRC1_SEGMENTS)
+    segment_of = segment_of_joints(model, JVRC1_SEGMENTS)
+    terms = MarkerPositionTerms(model, sites, JVRC1_SEGMENTS)
+    for _ in range(3):
+        q, _ = _random_state(model, rng)
+        plain = marker_position_terms(
+            model, model.createData(), q, sites, segment_of, len(JVRC1_SEGMENTS)
+        )
+        for fast, slow in zip(terms(q), plain, strict=True):
+            np.testing.assert_allclose(fast, slow, atol=1e-13)
 
 
 def test_marker_jacobian_matches_finite_differences(jvrc):

@@ -27,12 +27,11 @@ from exobench.errors import RetargetError
 from exobench.retarget.landmarks import RobotLandmark
 from exobench.retarget.marker_ik import MarkerFit, fit_markers
 from exobench.retarget.morphed_model import (
+    MarkerPositionTerms,
     MarkerSite,
     MorphedModel,
     Morphing,
-    marker_position_terms,
     nominal_offsets,
-    segment_of_joints,
 )
 from exobench.retarget.segments import MorphSegment
 
@@ -146,8 +145,7 @@ def _gauss_newton_step(
 ) -> tuple[FloatArray, FloatArray]:
     """One Gauss–Newton step on all frames and the morphing (frames eliminated first)."""
     morphed = MorphedModel(model, segments, sites, _morphing(values, sites, segments))
-    base_data = model.createData()
-    segment_of = segment_of_joints(model, segments)
+    terms = MarkerPositionTerms(model, sites, segments)
     n_seg, n_m, nv = len(segments), values.size, model.nv
     frames = q.shape[0]
     h_mm, g_m = _prior_normal_equations(sites, segments, landmarks, values, frames, weights)
@@ -159,9 +157,7 @@ def _gauss_newton_step(
         seen = np.flatnonzero(np.all(np.isfinite(markers[t]), axis=1))
         pin.computeJointJacobians(morphed.model, data, q[t])
         pin.updateFramePlacements(morphed.model, data)
-        _, stretch, rotation = marker_position_terms(
-            model, base_data, q[t], sites, segment_of, n_seg
-        )
+        _, stretch, rotation = terms(q[t])
         j_q = np.zeros((3 * seen.size, nv))
         j_m = np.zeros((3 * seen.size, n_m))
         error = np.zeros(3 * seen.size)

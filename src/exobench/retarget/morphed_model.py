@@ -177,6 +177,52 @@ def chain_joints(model: pin.Model, joint: int) -> list[int]:
     return chain
 
 
+class MarkerPositionTerms:
+    """A marker's position as ``fixed + S s + R o``, linear in the scales and the offsets.
+
+    Evaluated on the unstretched model: the vector from a joint's parent to the joint is
+    ``R_parent t_joint``, and a segment's scale multiplies the ``t`` of its joints. Which joints
+    lie on each marker's chain, and which segment scales each, is worked out once; a call is
+    one forward kinematics and a few array products.
+
+    Args:
+        model: The unstretched robot model.
+        sites: The markers' sites.
+        segments: The morphing's segments.
+    """
+
+    def __init__(
+        self, model: pin.Model, sites: list[MarkerSite], segments: tuple[MorphSegment, ...]
+    ) -> None:
+        self.model = model
+        self.data = model.createData()
+        owner = segment_of_joints(model, segments)
+        n_joints = model.njoints
+        self.fixed_chain = np.zeros((len(sites), n_joints))
+        self.segment_chain = np.zeros((len(segments), len(sites), n_joints))
+        for m, site in enumerate(sites):
+            for joint in chain_joints(model, site.joint):
+                if joint in owner:
+                    self.segment_chain[owner[joint], m, joint] = 1.0
+                else:
+                    self.fixed_chain[m, joint] = 1.0
+        self.parents = np.array([max(int(p), 0) for p in model.parents])
+        self.translations = np.array(
+            [model.jointPlacements[j].translation for j in range(n_joints)]
+        )
+        self.translations[:2] = 0.0  # the universe and the root joint carry no placement step
+        self.site_joints = np.array([site.joint for site in sites])
+
+    def __call__(self, q: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """``fixed`` (markers x 3) [m], ``S`` (markers x 3 x segments) [m], ``R`` (m. x 3 x 3)."""
+        pin.forwardKinematics(self.model, self.data, q)
+        rotations = np.array([frame.rotation for frame in self.data.oMi])
+        steps = np.einsum("jab,jb->ja", rotations[self.parents], self.translations)
+        fixed = self.data.oMi[1].translation + self.fixed_chain @ steps
+        stretch = np.einsum("smj,ja->mas", self.segment_chain, steps)
+        return fixed, stretch, rotations[self.site_joints]
+
+
 def marker_position_terms(
     model: pin.Model,
     data: pin.Data,
@@ -185,10 +231,9 @@ def marker_position_terms(
     segment_of: dict[int, int],
     n_segments: int,
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """A marker's position at ``q`` as ``fixed + S s + R o`` (linear in scales and offsets).
+    """A marker's position at ``q`` as ``fixed + S s + R o``, joint by joint (the reference).
 
-    Evaluated on the unstretched model: the vector from a joint's parent to the joint is
-    ``R_parent t_joint``, and a segment's scale multiplies the ``t`` of its joints.
+    The slow, plain form of `MarkerPositionTerms`, kept as its check.
 
     Args:
         model: The unstretched robot model.

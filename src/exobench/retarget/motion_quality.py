@@ -8,7 +8,7 @@ the moment ``n`` about the world origin.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pinocchio as pin
@@ -75,6 +75,20 @@ def zero_moment_point(robot: RobotModel, q: FloatArray, rate_hz: float) -> Float
         moment = base.rotation @ tau[3:6] + np.cross(base.translation, force)
         zmp[t] = (-moment[1] / force[2], moment[0] / force[2]) if force[2] > 1e-6 else np.nan
     return zmp
+
+
+def at_pace(
+    quality: MotionQuality,
+    robot: RobotModel,
+    q: FloatArray,
+    rate_hz: float,
+    polygon: SupportPolygon,
+) -> MotionQuality:
+    """The same figures for the motion played at another frame rate (only the ZMP changes)."""
+    zmp = zero_moment_point(robot, q, rate_hz)
+    margin = np.array([polygon.margin(z) if np.all(np.isfinite(z)) else -np.inf for z in zmp])
+    worst = quality.worst_frame | {"zmp_margin": int(np.argmin(margin))}
+    return replace(quality, zmp_margin_min_m=float(margin.min()), zmp_m=zmp, worst_frame=worst)
 
 
 def assess_motion(

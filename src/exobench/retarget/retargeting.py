@@ -29,7 +29,7 @@ from exobench.retarget.feasibility import FeasibilityConfig, FeasibleMotion, mak
 from exobench.retarget.identification import IdentificationResult, identify_morphing
 from exobench.retarget.marker_map import load_marker_map
 from exobench.retarget.morphed_model import marker_sites
-from exobench.retarget.motion_quality import MotionQuality, assess_motion
+from exobench.retarget.motion_quality import MotionQuality, assess_motion, at_pace
 from exobench.retarget.segments import JVRC1_SEGMENTS
 from exobench.retarget.self_collision import SelfCollisionModel
 from exobench.robot.model import RobotModel
@@ -251,13 +251,8 @@ def retarget_markers(
     recorded = assess_motion(robot, feasible.q, rate, feasible.soles, feasible.polygon, collisions)
     quality, time_scale = recorded, None
     for scale in TIME_SCALES:
-        quality = (
-            recorded
-            if scale == 1.0
-            else assess_motion(
-                robot, feasible.q, rate / scale, feasible.soles, feasible.polygon, collisions
-            )
-        )
+        if scale != 1.0:
+            quality = at_pace(recorded, robot, feasible.q, rate / scale, feasible.polygon)
         if quality.zmp_margin_min_m >= config.zmp_margin_min_m:
             time_scale = scale
             break

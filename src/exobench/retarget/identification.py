@@ -74,150 +74,134 @@ class PriorWeights:
     rest_posture_m2_per_rad2: float = 1e-6
 
 
-def _unknowns(
-    morphing: Morphing, sites: list[MarkerSite], segments: tuple[MorphSegment, ...]
-) -> FloatArray:
-    values = [morphing.scales[s.name] for s in segments]
-    for site in sites:
-        values.extend(site.offset_in_joint(morphing.offsets_m[site.name]))
-    return np.array(values)
+@dataclass(frozen=True)
+class _Problem:
+    """The identification's data: the model, the markers, the priors."""
 
+    model: pin.Model
+    sites: list[MarkerSite]
+    segments: tuple[MorphSegment, ...]
+    landmarks: dict[str, RobotLandmark]
+    markers: FloatArray
+    rest: FloatArray
+    weights: PriorWeights
 
-def _morphing(
-    values: FloatArray, sites: list[MarkerSite], segments: tuple[MorphSegment, ...]
-) -> Morphing:
-    n = len(segments)
-    return Morphing(
-        scales={s.name: float(values[k]) for k, s in enumerate(segments)},
-        offsets_m={
-            site.name: site.offset_in_link(values[n + 3 * m : n + 3 * m + 3])
-            for m, site in enumerate(sites)
-        },
-    )
+    @property
+    def n_segments(self) -> int:
+        return len(self.segments)
 
+    def unknowns(self, morphing: Morphing) -> FloatArray:
+        """Scales, then each marker's offset in its joint's frame."""
+        values = [morphing.scales[s.name] for s in self.segments]
+        for site in self.sites:
+            values.extend(site.offset_in_joint(morphing.offsets_m[site.name]))
+        return np.array(values)
 
-def _prior_normal_equations(
-    sites: list[MarkerSite],
-    segments: tuple[MorphSegment, ...],
-    landmarks: dict[str, RobotLandmark],
-    values: FloatArray,
-    frames: int,
-    weights: PriorWeights,
-) -> tuple[FloatArray, FloatArray]:
-    """The priors' part of the morphing's normal equations (``H``, ``g`` at ``values``).
+    def morphing(self, values: FloatArray) -> Morphing:
+        """The morphing of a vector of unknowns."""
+        n = self.n_segments
+        return Morphing(
+            scales={s.name: float(values[k]) for k, s in enumerate(self.segments)},
+            offsets_m={
+                site.name: site.offset_in_link(values[n + 3 * m : n + 3 * m + 3])
+                for m, site in enumerate(self.sites)
+            },
+        )
 
-    Scales: ``s − 1``. Offsets (joint frame): ``o − (s_link R ô + t)``, the landmark ``ô`` on
-    its link stretched by the link's scale (``R``, ``t``: the link in its joint's frame), so
-    the prior is linear in the unknowns and Gauss–Newton sees it exactly.
-    """
-    n_seg, n_m = len(segments), values.size
-    h = np.zeros((n_m, n_m))
-    g = np.zeros(n_m)
-    for k in range(n_seg):
-        h[k, k] += weights.scale_m2
-        g[k] -= weights.scale_m2 * (values[k] - 1.0)
-    w = weights.offset * frames
-    for m, site in enumerate(sites):
-        block = slice(n_seg + 3 * m, n_seg + 3 * m + 3)
-        direction = site.link_in_joint.rotation @ np.asarray(landmarks[site.name].offset_m)
-        jac = np.zeros((3, n_m))
-        jac[:, block] = np.eye(3)
+    def offset_prior(self, m: int, values: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Marker ``m``'s offset prior: its residual and the residual's Jacobian.
+
+        ``o − (s_link R ô + t)``: the landmark ``ô`` on its link stretched by the link's scale
+        (``R``, ``t``: the link in its joint's frame), linear in the unknowns.
+        """
+        site, n = self.sites[m], self.n_segments
+        block = slice(n + 3 * m, n + 3 * m + 3)
+        direction = site.link_in_joint.rotation @ np.asarray(self.landmarks[site.name].offset_m)
+        jacobian = np.zeros((3, values.size))
+        jacobian[:, block] = np.eye(3)
         scale = 1.0
         if site.segment is not None:
-            jac[:, site.segment] = -direction
+            jacobian[:, site.segment] = -direction
             scale = values[site.segment]
         residual = values[block] - (scale * direction + site.link_in_joint.translation)
-        h += w * jac.T @ jac
-        g -= w * jac.T @ residual
-    return h, g
+        return residual, jacobian
 
+    def prior_normal_equations(self, values: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The priors' part of the morphing's normal equations (``H``, ``g`` at ``values``)."""
+        n, w_s = self.n_segments, self.weights.scale_m2
+        h = np.zeros((values.size, values.size))
+        g = np.zeros(values.size)
+        h[np.arange(n), np.arange(n)] += w_s
+        g[:n] -= w_s * (values[:n] - 1.0)
+        w = self.weights.offset * self.markers.shape[0]
+        for m in range(len(self.sites)):
+            residual, jacobian = self.offset_prior(m, values)
+            h += w * jacobian.T @ jacobian
+            g -= w * jacobian.T @ residual
+        return h, g
 
-def _gauss_newton_step(
-    model: pin.Model,
-    sites: list[MarkerSite],
-    segments: tuple[MorphSegment, ...],
-    landmarks: dict[str, RobotLandmark],
-    q: FloatArray,
-    markers: FloatArray,
-    values: FloatArray,
-    rest: FloatArray,
-    weights: PriorWeights,
-) -> tuple[FloatArray, FloatArray]:
-    """One Gauss–Newton step on all frames and the morphing (frames eliminated first)."""
-    morphed = MorphedModel(model, segments, sites, _morphing(values, sites, segments))
-    terms = MarkerPositionTerms(model, sites, segments)
-    n_seg, n_m, nv = len(segments), values.size, model.nv
-    frames = q.shape[0]
-    h_mm, g_m = _prior_normal_equations(sites, segments, landmarks, values, frames, weights)
-    blocks = []
-    rest_weight = np.zeros(nv)
-    rest_weight[6:] = weights.rest_posture_m2_per_rad2
-    data = morphed.data
-    for t in range(frames):
-        seen = np.flatnonzero(np.all(np.isfinite(markers[t]), axis=1))
-        pin.computeJointJacobians(morphed.model, data, q[t])
-        pin.updateFramePlacements(morphed.model, data)
-        _, stretch, rotation = terms(q[t])
-        j_q = np.zeros((3 * seen.size, nv))
-        j_m = np.zeros((3 * seen.size, n_m))
-        error = np.zeros(3 * seen.size)
-        for row, m in enumerate(seen):
-            frame = morphed.marker_frames[m]
-            rows = slice(3 * row, 3 * row + 3)
-            error[rows] = markers[t, m] - data.oMf[frame].translation
-            j_q[rows] = pin.getFrameJacobian(
-                morphed.model, data, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-            )[:3]
-            j_m[rows, :n_seg] = stretch[m]
-            j_m[rows, n_seg + 3 * m : n_seg + 3 * m + 3] = rotation[m]
-        h_tt = j_q.T @ j_q + np.diag(rest_weight) + 1e-9 * np.eye(nv)
-        g_t = j_q.T @ error
-        g_t[6:] += rest_weight[6:] * (rest - q[t, 7:])
-        h_tm = j_q.T @ j_m
-        h_mm += j_m.T @ j_m
-        g_m += j_m.T @ error
-        factor = np.linalg.cholesky(h_tt)
-        solved_g = np.linalg.solve(factor.T, np.linalg.solve(factor, g_t))
-        solved_m = np.linalg.solve(factor.T, np.linalg.solve(factor, h_tm))
-        h_mm -= h_tm.T @ solved_m
-        g_m -= h_tm.T @ solved_g
-        blocks.append((solved_g, solved_m))
-    step_m = np.linalg.solve(h_mm, g_m)
-    new_q = np.empty_like(q)
-    lower, upper = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
-    for t, (solved_g, solved_m) in enumerate(blocks):
-        step_q = solved_g - solved_m @ step_m
-        new_q[t] = pin.integrate(model, q[t], step_q)
-        new_q[t, 7:] = np.clip(new_q[t, 7:], lower, upper)
-    return new_q, values + step_m
+    def objective(self, q: FloatArray, values: FloatArray) -> tuple[float, FloatArray]:
+        """The objective (markers and priors) and the marker residuals (frames x markers) [m]."""
+        morphed = MorphedModel(self.model, self.segments, self.sites, self.morphing(values))
+        fitted = np.array([morphed.marker_positions(q_t) for q_t in q])
+        residuals = np.linalg.norm(fitted - self.markers, axis=2)
+        n = self.n_segments
+        cost = float(np.nansum(residuals**2))
+        cost += self.weights.scale_m2 * float(np.sum((values[:n] - 1.0) ** 2))
+        w = self.weights.offset * self.markers.shape[0]
+        for m in range(len(self.sites)):
+            cost += w * float(np.sum(self.offset_prior(m, values)[0] ** 2))
+        rest_cost = float(np.sum((q[:, 7:] - self.rest) ** 2))
+        cost += self.weights.rest_posture_m2_per_rad2 * rest_cost
+        return cost, residuals
 
-
-def _objective(
-    model: pin.Model,
-    sites: list[MarkerSite],
-    segments: tuple[MorphSegment, ...],
-    landmarks: dict[str, RobotLandmark],
-    q: FloatArray,
-    markers: FloatArray,
-    values: FloatArray,
-    rest: FloatArray,
-    weights: PriorWeights,
-) -> tuple[float, FloatArray]:
-    """The objective (markers and priors) and the marker residuals (frames x markers) [m]."""
-    morphed = MorphedModel(model, segments, sites, _morphing(values, sites, segments))
-    fitted = np.array([morphed.marker_positions(q_t) for q_t in q])
-    residuals = np.linalg.norm(fitted - markers, axis=2)
-    cost = float(np.nansum(residuals**2))
-    n_seg = len(segments)
-    cost += weights.scale_m2 * float(np.sum((values[:n_seg] - 1.0) ** 2))
-    w = weights.offset * q.shape[0]
-    for m, site in enumerate(sites):
-        direction = site.link_in_joint.rotation @ np.asarray(landmarks[site.name].offset_m)
-        scale = 1.0 if site.segment is None else values[site.segment]
-        block = values[n_seg + 3 * m : n_seg + 3 * m + 3]
-        cost += w * float(np.sum((block - scale * direction - site.link_in_joint.translation) ** 2))
-    cost += weights.rest_posture_m2_per_rad2 * float(np.sum((q[:, 7:] - rest) ** 2))
-    return cost, residuals
+    def gauss_newton_step(self, q: FloatArray, values: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """One Gauss–Newton step on all frames and the morphing (frames eliminated first)."""
+        model, markers = self.model, self.markers
+        morphed = MorphedModel(model, self.segments, self.sites, self.morphing(values))
+        terms = MarkerPositionTerms(model, self.sites, self.segments)
+        n_seg, n_m, nv = self.n_segments, values.size, model.nv
+        h_mm, g_m = self.prior_normal_equations(values)
+        rest_weight = np.zeros(nv)
+        rest_weight[6:] = self.weights.rest_posture_m2_per_rad2
+        data = morphed.data
+        blocks = []
+        for t in range(q.shape[0]):
+            seen = np.flatnonzero(np.all(np.isfinite(markers[t]), axis=1))
+            pin.computeJointJacobians(morphed.model, data, q[t])
+            pin.updateFramePlacements(morphed.model, data)
+            _, stretch, rotation = terms(q[t])
+            j_q = np.zeros((3 * seen.size, nv))
+            j_m = np.zeros((3 * seen.size, n_m))
+            error = np.zeros(3 * seen.size)
+            for row, m in enumerate(seen):
+                frame = morphed.marker_frames[m]
+                rows = slice(3 * row, 3 * row + 3)
+                error[rows] = markers[t, m] - data.oMf[frame].translation
+                j_q[rows] = pin.getFrameJacobian(
+                    morphed.model, data, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+                )[:3]
+                j_m[rows, :n_seg] = stretch[m]
+                j_m[rows, n_seg + 3 * m : n_seg + 3 * m + 3] = rotation[m]
+            h_tt = j_q.T @ j_q + np.diag(rest_weight) + 1e-9 * np.eye(nv)
+            g_t = j_q.T @ error
+            g_t[6:] += rest_weight[6:] * (self.rest - q[t, 7:])
+            h_tm = j_q.T @ j_m
+            h_mm += j_m.T @ j_m
+            g_m += j_m.T @ error
+            factor = np.linalg.cholesky(h_tt)
+            solved_g = np.linalg.solve(factor.T, np.linalg.solve(factor, g_t))
+            solved_m = np.linalg.solve(factor.T, np.linalg.solve(factor, h_tm))
+            h_mm -= h_tm.T @ solved_m
+            g_m -= h_tm.T @ solved_g
+            blocks.append((solved_g, solved_m))
+        step_m = np.linalg.solve(h_mm, g_m)
+        new_q = np.empty_like(q)
+        lower, upper = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
+        for t, (solved_g, solved_m) in enumerate(blocks):
+            new_q[t] = pin.integrate(model, q[t], solved_g - solved_m @ step_m)
+            new_q[t, 7:] = np.clip(new_q[t, 7:], lower, upper)
+        return new_q, values + step_m
 
 
 def identify_morphing(
@@ -259,22 +243,18 @@ def identify_morphing(
         raise RetargetError(f"markers must be frames x {len(sites)} x 3, got {markers.shape}")
     if not np.isfinite(markers).any():
         raise RetargetError("the recording has no marker position in any frame")
-    weights = weights or PriorWeights()
+    problem = _Problem(
+        model, sites, segments, landmarks, markers, q0[7:], weights or PriorWeights()
+    )
     scales = {segment.name: 1.0 for segment in segments}
     start = Morphing(scales, nominal_offsets(sites, landmarks, segments, scales))
     fit = fit_markers(MorphedModel(model, segments, sites, start), markers, q0)
-    values, q = _unknowns(start, sites, segments), fit.q
-    history = [float(np.sqrt(np.nanmean(fit.residuals_m**2)))]
-    rest = q0[7:]
-    residuals = fit.residuals_m
-    cost = _objective(model, sites, segments, landmarks, q, markers, values, rest, weights)[0]
+    values, q, residuals = problem.unknowns(start), fit.q, fit.residuals_m
+    history = [float(np.sqrt(np.nanmean(residuals**2)))]
+    cost = problem.objective(q, values)[0]
     for index in range(steps):
-        trial_q, trial_values = _gauss_newton_step(
-            model, sites, segments, landmarks, q, markers, values, rest, weights
-        )
-        trial_cost, trial_residuals = _objective(
-            model, sites, segments, landmarks, trial_q, markers, trial_values, rest, weights
-        )
+        trial_q, trial_values = problem.gauss_newton_step(q, values)
+        trial_cost, trial_residuals = problem.objective(trial_q, trial_values)
         # A step that does not lower the objective (the limits cut it, or it left the region
         # where the linearization holds) is not taken: the fit has converged.
         if trial_cost >= cost:
@@ -286,6 +266,4 @@ def identify_morphing(
             progress(f"identification step {index + 1}: marker RMS {1000 * history[-1]:.3f} mm")
         if improvement < tolerance_m**2 * markers.shape[0]:
             break
-    return IdentificationResult(
-        _morphing(values, sites, segments), MarkerFit(q, residuals), tuple(history)
-    )
+    return IdentificationResult(problem.morphing(values), MarkerFit(q, residuals), tuple(history))

@@ -1,4 +1,4 @@
-"""What every simulated run writes and reports: config, tables, common figures, snapshot verdict."""
+"""What every simulated run writes: the resolved config, the sensor and truth tables."""
 
 from __future__ import annotations
 

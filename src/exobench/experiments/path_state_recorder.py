@@ -25,23 +25,28 @@ class PathStateRecorder(Recorder):
     def __init__(self, reference: PathTable) -> None:
         self.reference = reference
         self.rows: list[tuple[float, float, float, float, float]] = []
+        self._follower: PathFollower | None = None
 
     def start(self, sensors: Sensors, controller: Controller) -> None:
         """Check that the controller follows a path; forget earlier rows."""
         if not isinstance(controller, PathFollower):
             raise SimulationError(f"{type(controller).__name__} does not follow a path")
+        # Checked once here: a protocol check costs microseconds, too much for every step.
+        self._follower = controller
         self.rows = []
 
     def after_step(self, k: int, sensors: Sensors, controller: Controller) -> None:
         """Keep the state the controller reached from this reading."""
-        assert isinstance(controller, PathFollower)
-        x = controller.x
+        follower = self._follower
+        if follower is None:
+            raise SimulationError("PathStateRecorder.after_step called before start")
+        x = follower.x
         self.rows.append(
             (
                 sensors.time_s,
                 x,
-                controller.x_rate,
-                controller.assist_estimate_Nm,
+                follower.x_rate,
+                follower.assist_estimate_Nm,
                 float(self.reference.scalar(x)[0]),
             )
         )

@@ -15,6 +15,7 @@ from exobench.experiments.lift_config import (
 )
 from exobench.io.config_file import StrictConfig
 from exobench.motion.lift import LiftMotionConfig
+from exobench.motion.recorded_motion import RecordedMotionConfig
 from exobench.robot.robot_config import RobotConfig
 from exobench.sim.config import SimConfig
 
@@ -54,7 +55,8 @@ class EvaluationConfig(StrictConfig):
             (a passive device supports but does not drive the motion).
         playback_start_s: When the playback starts [s].
         duration_s: Length of each step [s].
-        motion: The built-in lift.
+        motion: The built-in lift, or a recorded one (a retargeted trial's ``trajectory.csv``,
+            made into the lift–hold–lower sequence: `RecordedMotionConfig`).
         robot: The robot.
         sim: The simulated world.
         render: Render the robot wearing the device.
@@ -68,7 +70,7 @@ class EvaluationConfig(StrictConfig):
     step1: Literal["tracker", "playback"] = "tracker"
     playback_start_s: float = Field(default=3.0, ge=0)
     duration_s: float = Field(default=20.0, gt=0, le=600)
-    motion: LiftMotionConfig = LiftMotionConfig()
+    motion: LiftMotionConfig | RecordedMotionConfig = LiftMotionConfig()
     robot: RobotConfig = RobotConfig()
     sim: SimConfig = SimConfig()
     render: bool = True

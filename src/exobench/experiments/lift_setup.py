@@ -13,6 +13,7 @@ from exobench.estimation.assist_observer import AssistTorqueObserver
 from exobench.experiments.lift_config import LiftRunConfig, VectorFieldControllerConfig
 from exobench.motion.lift import lift_trajectory
 from exobench.motion.path import JointPath
+from exobench.motion.recorded_motion import RecordedMotionConfig, lift_hold_lower, recorded_start
 from exobench.motion.reference import (
     inverse_dynamics_reference,
     joint_inertia_along_path,
@@ -41,7 +42,13 @@ class LiftSetup:
             raise RobotModelError(f"{robot.description.name} names no waist pitch joint")
         self.joint = joint
         self.joint_index = robot.joint_index(joint)
-        trajectory = lift_trajectory(robot, config.motion)
+        if isinstance(config.motion, RecordedMotionConfig):
+            recorded = JointTrajectory.load(config.motion.trajectory)
+            trajectory = lift_hold_lower(robot, recorded, config.motion)
+            start = recorded_start(robot, trajectory)
+        else:
+            trajectory = lift_trajectory(robot, config.motion)
+            start = config.motion.bent.solve(robot)
         if config.controller.type == "torque-tracking":
             trajectory = _phase(trajectory, "lift")
         self.trajectory = trajectory
@@ -51,7 +58,7 @@ class LiftSetup:
         else:
             self.reference = inverse_dynamics_reference(robot, self.path, (joint,))
         inertia = joint_inertia_along_path(robot, self.path, joint)
-        self.start = config.motion.bent.solve(robot)
+        self.start = start
         self.initial_q: NDArray[np.float64] = self.start.q
         self.command = PathCommand(self.path, robot.joint_names, self.start.joint_positions)
         period = config.sim.control_period_s

@@ -31,12 +31,13 @@ def detect_fall(
     """Check a ground-truth log for a fall.
 
     A fall is the base dropping more than ``max_drop_m`` below its initial height or its z axis
-    tilting more than ``max_tilt_rad`` from vertical.
+    tilting more than ``max_tilt_rad`` beyond its tilt from vertical at the start (a recorded
+    lift may start with the pelvis pitched forward by half a radian; standing, that is 0).
 
     Args:
         truth: Rows of `TRUTH_COLUMNS`.
         max_drop_m: Allowed drop of the base [m].
-        max_tilt_rad: Allowed tilt of the base [rad].
+        max_tilt_rad: Allowed tilt of the base beyond its tilt at the start [rad].
 
     Returns:
         The verdict.
@@ -49,7 +50,7 @@ def detect_fall(
     # The base z axis' vertical component is 1 − 2(qx² + qy²) for a unit quaternion.
     tilt = np.arccos(np.clip(1.0 - 2.0 * (qx**2 + qy**2), -1.0, 1.0))
     dropped = z < z[0] - max_drop_m
-    tilted = tilt > max_tilt_rad
+    tilted = tilt > tilt[0] + max_tilt_rad
     bad = np.flatnonzero(dropped | tilted)
     if bad.size == 0:
         return FallVerdict(False)

@@ -275,7 +275,7 @@ def _cmd_retarget(args: argparse.Namespace) -> int:
         if args.trial is not None:
             raise ConfigError("--trial is for a session.yaml", hint="drop --trial for a recording")
         recording = file_recording(
-            args.input, args.load_kg or 0.0, args.device, args.person_mass_kg
+            args.input, device=args.device, person_mass_kg=args.person_mass_kg
         )
     if args.load_kg is not None:
         recording = replace(recording, load_kg=args.load_kg)

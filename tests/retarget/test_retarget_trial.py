@@ -109,6 +109,9 @@ def test_a_person_who_steps_is_named_in_the_verdict():
     positions[:, 1, 0] = 0.2  # RTOE still
     positions[:, 2, 2] = np.linspace(0.0, 0.5, frames)  # LHEE lifted, not moved on the floor
     positions[10, 3] = np.nan  # LTOE with a gap
-    moved = moving_feet(("RHEE", "RTOE", "LHEE", "LTOE"), positions, 0.03)
+    # Markers count by the link they are on, not by their names.
+    links = ["R_ANKLE_P_S", "R_ANKLE_P_S", "L_ANKLE_P_S", "L_ANKLE_P_S"]
+    soles = {"right": "R_ANKLE_P_S", "left": "L_ANKLE_P_S"}
+    moved = moving_feet(links, soles, positions, 0.03)
     assert list(moved) == ["right"]
     assert moved["right"][0] == pytest.approx(0.3) and moved["right"][1] == frames - 1

@@ -140,13 +140,11 @@ def _write_tables(
         ["x", f"reference_{setup.joint}_Nm"],
         np.column_stack([reference.x_grid, reference.values[:, 0]]),
     )
+    # Without a device the log has no rows, and the force is zero.
     truth = step1.run
-    if truth.plant.scene.devices:
-        force = device_force_at(
-            assist[:, 0], truth.device_truth, truth.device_columns, robot.joint_names
-        )
-    else:
-        force = device_force_at(assist[:, 0], np.zeros((0, 1)), (), robot.joint_names)
+    force = device_force_at(
+        assist[:, 0], truth.device_truth, truth.device_columns, robot.joint_names
+    )
     write_timeseries_csv(
         folder / "device_truth.csv",
         ["time_s", *(f"device_tau_{n}_Nm" for n in robot.joint_names)],

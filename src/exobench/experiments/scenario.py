@@ -10,7 +10,8 @@ carries out the motion) and a duration.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from functools import cached_property
 from typing import Generic, Protocol, TypeVar
 
 import numpy as np
@@ -174,8 +175,7 @@ class Scenario(Generic[PlanT]):
 
     def without_devices(self, controller: Controller) -> Scenario[FixedPlan]:
         """The same robot, world, start and duration with no device and another controller."""
-        plan = FixedPlan(self.plan.initial_q, controller)
-        return Scenario(self.robot, self.sim, plan, self.duration_s)
+        return replace(self.with_controller(controller), devices=())
 
     def build_plant(self) -> MujocoPlant:
         """The simulated world at the start configuration (scene compiled, devices bound)."""
@@ -197,12 +197,14 @@ class ScenarioRun:
     series: FloatArray
     timing: LoopTiming
 
-    @property
+    # The logs are copied out once: summaries, plots and tables each read them, and a device log
+    # of a 20 s run is tens of megabytes.
+    @cached_property
     def truth(self) -> FloatArray:
         """Ground truth of the world, every physics step (`TRUTH_COLUMNS`)."""
         return self.plant.truth.as_array()
 
-    @property
+    @cached_property
     def device_truth(self) -> FloatArray:
         """Ground truth of the devices, every physics step."""
         return self.plant.device_truth.as_array()

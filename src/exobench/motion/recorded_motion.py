@@ -12,6 +12,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 from numpy.typing import NDArray
 from pydantic import Field
 
@@ -48,14 +49,19 @@ CHEST_ABOVE_TRUNK_FRAME_M = 0.4
 """Where the chest is on the trunk frame's z axis (the shoulders of a 1.7 m humanoid) [m]."""
 
 
+def standing_right_sole(robot: RobotModel) -> pin.SE3:
+    """Where the right sole is when the robot stands (the anchor of a recorded motion)."""
+    standing = solve_standing_posture(robot)
+    return frame_placement(robot, robot.create_data(), standing.q, "right_sole")
+
+
 def trunk_heights(robot: RobotModel, trajectory: JointTrajectory) -> FloatArray:
     """Height of the chest at every sample, the right sole planted where it stands [m].
 
     The chest, not the waist joint: bending at the waist lowers the chest, not the joint.
     """
-    standing = solve_standing_posture(robot)
+    sole = standing_right_sole(robot)
     data = robot.create_data()
-    sole = frame_placement(robot, data, standing.q, "right_sole")
     trunk = robot.description.frames.get("trunk", "trunk")
     heights = np.zeros(trajectory.times_s.size)
     for k, joints in enumerate(trajectory.columns(robot.joint_names)):
@@ -106,9 +112,8 @@ def lift_hold_lower(
 
 def recorded_start(robot: RobotModel, sequence: JointTrajectory) -> StandingPosture:
     """The robot at the sequence's first sample, right sole where it stands when upright."""
-    standing = solve_standing_posture(robot)
+    sole = standing_right_sole(robot)
     data = robot.create_data()
-    sole = frame_placement(robot, data, standing.q, "right_sole")
     joints = sequence.columns(robot.joint_names)[0]
     q = configuration_with_foot_fixed(robot, joints, "right_sole", sole)
     centers = [frame_placement(robot, data, q, f"{side}_sole").translation for side in robot.soles]

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import pinocchio as pin
@@ -90,6 +91,11 @@ class _Problem:
     def n_segments(self) -> int:
         return len(self.segments)
 
+    @cached_property
+    def terms(self) -> MarkerPositionTerms:
+        """The markers' linear terms (their chains do not change from step to step)."""
+        return MarkerPositionTerms(self.model, self.sites, self.segments)
+
     def unknowns(self, morphing: Morphing) -> FloatArray:
         """Scales, then each marker's offset in its joint's frame."""
         values = [morphing.scales[s.name] for s in self.segments]
@@ -159,7 +165,7 @@ class _Problem:
         """One Gauss–Newton step on all frames and the morphing (frames eliminated first)."""
         model, markers = self.model, self.markers
         morphed = MorphedModel(model, self.segments, self.sites, self.morphing(values))
-        terms = MarkerPositionTerms(model, self.sites, self.segments)
+        terms = self.terms
         n_seg, n_m, nv = self.n_segments, values.size, model.nv
         h_mm, g_m = self.prior_normal_equations(values)
         rest_weight = np.zeros(nv)

@@ -77,6 +77,11 @@ def zero_moment_point(robot: RobotModel, q: FloatArray, rate_hz: float) -> Float
     return zmp
 
 
+def zmp_margins(zmp: FloatArray, polygon: SupportPolygon) -> FloatArray:
+    """Each ZMP's distance inside the polygon [m] (−inf where the ground carries nothing)."""
+    return np.array([polygon.margin(z) if np.all(np.isfinite(z)) else -np.inf for z in zmp])
+
+
 def at_pace(
     quality: MotionQuality,
     robot: RobotModel,
@@ -86,7 +91,7 @@ def at_pace(
 ) -> MotionQuality:
     """The same figures for the motion played at another frame rate (only the ZMP changes)."""
     zmp = zero_moment_point(robot, q, rate_hz)
-    margin = np.array([polygon.margin(z) if np.all(np.isfinite(z)) else -np.inf for z in zmp])
+    margin = zmp_margins(zmp, polygon)
     worst = quality.worst_frame | {"zmp_margin": int(np.argmin(margin))}
     return replace(quality, zmp_margin_min_m=float(margin.min()), zmp_m=zmp, worst_frame=worst)
 
@@ -121,7 +126,7 @@ def assess_motion(
     com = np.array([center_of_mass(robot, data, q_t)[:2] for q_t in q])
     zmp = zero_moment_point(robot, q, rate_hz)
     com_margin = np.array([polygon.margin(c) for c in com])
-    zmp_margin = np.array([polygon.margin(z) if np.all(np.isfinite(z)) else -np.inf for z in zmp])
+    zmp_margin = zmp_margins(zmp, polygon)
     slip = np.zeros(q.shape[0])
     depth = np.zeros(q.shape[0])
     for t, q_t in enumerate(q):

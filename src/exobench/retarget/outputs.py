@@ -9,6 +9,7 @@ import numpy as np
 import pinocchio as pin
 
 from exobench.io.run_directory import write_json
+from exobench.retarget.motion_quality import zmp_margins
 from exobench.retarget.retargeting import RetargetResult
 from exobench.robot.model import RobotModel
 
@@ -136,7 +137,7 @@ def plot_balance(path: Path, result: RetargetResult) -> None:
     top.set_title(f"balance at {result.time_scale:g}× the person's duration")
     times = np.arange(quality.frames) / result.rate_hz * result.time_scale
     com = [polygon.margin(c) for c in quality.com_m]
-    zmp = [polygon.margin(z) for z in quality.zmp_m]
+    zmp = zmp_margins(quality.zmp_m, polygon)
     bottom.plot(times, 100 * np.asarray(com), color="tab:green", label="CoM margin")
     bottom.plot(times, 100 * np.asarray(zmp), color="tab:red", lw=0.8, label="ZMP margin")
     bottom.axhline(0.0, color="k", lw=0.8)

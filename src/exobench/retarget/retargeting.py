@@ -52,8 +52,8 @@ class RetargetConfig(StrictConfig):
         foot_slip_max_m: Largest planted-sole slip the verdict accepts [m].
         self_collision_min_m: Least link distance the verdict accepts [m].
         marker_rms_max_m: Largest marker RMS after morphing the verdict accepts [m].
-        planted_foot_max_m: How far the person's heel or toe marker may move on the floor for
-            the foot to count as planted [m].
+        planted_foot_max_m: How far a marker on a foot may move on the floor for the foot to
+            count as planted [m].
     """
 
     marker_map: Path | None = None
@@ -115,20 +115,29 @@ def _start_configuration(robot: RobotModel, links: list[str], first: FloatArray)
 
 
 def moving_feet(
-    names: tuple[str, ...], positions: FloatArray, tolerance_m: float
+    marker_links: list[str],
+    sole_links: dict[str, str],
+    positions: FloatArray,
+    tolerance_m: float,
 ) -> dict[str, tuple[float, int]]:
-    """Feet whose heel or toe marker moves on the floor farther than ``tolerance_m``.
+    """Feet whose markers move on the floor farther than ``tolerance_m`` from where they stood.
+
+    A foot's markers are those on its sole's link, whatever the marker set calls them.
+
+    Args:
+        marker_links: The link each marker is on, in the order of ``positions``.
+        sole_links: Each side's sole link.
+        positions: (frames x markers x 3) positions [m].
+        tolerance_m: How far a marker may move on the floor [m].
 
     Returns:
-        For each such side (``right``, ``left``): the largest displacement [m] and its frame.
+        For each such side: the largest displacement [m] and its frame.
     """
     moved: dict[str, tuple[float, int]] = {}
-    for side, prefix in (("right", "R"), ("left", "L")):
+    for side, link in sole_links.items():
         worst, frame = 0.0, 0
-        for marker in (f"{prefix}HEE", f"{prefix}TOE"):
-            if marker not in names:
-                continue
-            track = positions[:, names.index(marker), :2]
+        for index in (k for k, on in enumerate(marker_links) if on == link):
+            track = positions[:, index, :2]
             seen = np.flatnonzero(np.all(np.isfinite(track), axis=1))
             if seen.size < 2:
                 continue
@@ -256,7 +265,8 @@ def retarget_markers(
         if quality.zmp_margin_min_m >= config.zmp_margin_min_m:
             time_scale = scale
             break
-    moved = moving_feet(tuple(site.name for site in sites), positions, config.planted_foot_max_m)
+    soles = {side: sole.link for side, sole in robot.soles.items()}
+    moved = moving_feet([site.link for site in sites], soles, positions, config.planted_foot_max_m)
     problems = _problems(quality, identification, config, rate, time_scale, moved)
     scale = time_scale or 1.0
     times = markers.first_time_s + scale * np.arange(feasible.q.shape[0]) / rate

@@ -12,6 +12,7 @@ from exobench.motion.recorded_motion import (
     RecordedMotionError,
     lift_hold_lower,
     recorded_start,
+    uniform_speed,
 )
 from exobench.motion.trajectory import JointTrajectory
 from exobench.robot.dynamics import frame_placement
@@ -39,18 +40,31 @@ def test_the_sequence_is_the_trials_lift_a_hold_and_its_lowering(person_like, tm
     names = [name for name, _, _ in sequence.phases]
     assert names == ["lift", "hold", "lower"]
     (_, _, t_lift), (_, _, t_hold), (_, _, t_end) = sequence.phases
-    assert t_lift == pytest.approx((len(lift) - 1) / 100.0)
     assert t_hold - t_lift == pytest.approx(2.0, abs=0.011)
-    got = sequence.positions_rad
-    np.testing.assert_allclose(got[: len(lift)], lift)
-    np.testing.assert_allclose(got[-len(lower) :], lower)
     assert t_end == pytest.approx(sequence.times_s[-1])
+    got = sequence.positions_rad
+    n_lift = round(t_lift * 100.0) + 1
+    # The lift and the lowering are the trial's own, cut to where they move and re-timed.
+    np.testing.assert_allclose(got[:n_lift], uniform_speed(lift), atol=1e-12)
+    np.testing.assert_allclose(got[-n_lift:], uniform_speed(lower)[-n_lift:], atol=1e-12)
     # It starts bent, both soles on the floor.
     start = recorded_start(robot, sequence)
     data = robot.create_data()
     for side in robot.soles:
         assert abs(frame_placement(robot, data, start.q, f"{side}_sole").translation[2]) < 1e-3
-    np.testing.assert_allclose(start.joint_positions, lift[0])
+    np.testing.assert_allclose(start.joint_positions, got[0])
+
+
+def test_uniform_speed_drops_the_pauses_and_evens_the_steps():
+    # One joint: still, a slow then a fast ramp, still again (a person's pause, move, pause).
+    angle = np.concatenate([np.zeros(20), np.linspace(0, 0.2, 30), np.linspace(0.2, 1.0, 10)[1:]])
+    samples = np.column_stack([np.concatenate([angle, np.ones(20)]), np.zeros(79)])
+    even = uniform_speed(samples)
+    steps = np.diff(even[:, 0])
+    assert even[0, 0] == pytest.approx(0.0) and even[-1, 0] == pytest.approx(1.0)
+    np.testing.assert_allclose(steps, steps.mean(), rtol=1e-9)
+    # The moving part's samples, as many as it had: the pauses are gone.
+    assert even.shape[0] == 39
 
 
 def test_a_motion_that_does_not_bend_is_refused(jvrc, tmp_path):

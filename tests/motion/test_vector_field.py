@@ -44,6 +44,23 @@ def test_field_moves_only_as_the_interaction_warrants():
     assert field.at(0.75, -5.0).x_rate > 0.0
 
 
+def test_a_lift_that_first_needs_more_torque_still_rises_under_over_support():
+    # A person's stoop: lifting the load off the floor, the waist needs more torque for a while
+    # as it starts to extend (−80 → −85 N·m), then less; the waist extends all along the lift.
+    lift = np.clip(X / 0.4, 0.0, 1.0)
+    torque = -80.0 - 5.0 * np.sin(np.pi * np.clip(lift / 0.3, 0, 1)) + 70.0 * lift**2
+    waist = 0.8 * (1.0 - lift)
+    thesis = VectorField(X, torque)
+    body = VectorField(X, torque, joint_rad=waist)
+    # Where the need rises, the thesis's sign turns a device pushing more than needed into a
+    # bend; taken from the waist, the device's excess extends the body along the path.
+    assert thesis.at(0.04, -100.0).x_rate < 0.0
+    assert body.at(0.04, -100.0).x_rate > 0.0
+    # Under-support still holds it back, and where the need falls both fields agree.
+    assert body.at(0.04, -60.0).x_rate < 0.0
+    assert body.at(0.3, -45.0).x_rate == pytest.approx(thesis.at(0.3, -45.0).x_rate)
+
+
 def test_bad_curves_are_refused():
     from exobench.errors import InvalidParameterError
 

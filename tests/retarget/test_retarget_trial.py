@@ -6,6 +6,8 @@ import numpy as np
 import pytest
 
 from exobench.cli import main
+from exobench.devices.config import LumbarFrameConfig
+from exobench.devices.lumbar_frame import LumbarFrameMechanism
 from exobench.human.synthetic import SyntheticSubjectConfig, write_synthetic_session
 from exobench.retarget.recording import session_recording
 from exobench.retarget.retargeting import RetargetConfig, retarget_markers
@@ -31,8 +33,18 @@ def stoop(session, jvrc):
 
 def test_the_load_keeps_its_share_of_body_weight(jvrc):
     assert robot_load_kg(10.0, 75.0, 62.4) == pytest.approx(8.32)
+    device = LumbarFrameConfig()
     robot = with_load_and_device(jvrc, 8.0, WornDeviceMass())
-    assert robot.total_mass_kg == pytest.approx(jvrc.total_mass_kg + 8.0 + 2.5)
+    assert robot.total_mass_kg == pytest.approx(jvrc.total_mass_kg + 8.0 + device.mass_kg)
+
+
+def test_the_worn_masses_are_the_simulated_devices(jvrc):
+    # The retargeting plans balance with the masses the simulated device adds in MuJoCo.
+    device = LumbarFrameMechanism(jvrc, LumbarFrameConfig())
+    masses = {m.name: m.mass_kg for m in WornDeviceMass().point_masses()}
+    assert masses["device_back"] == pytest.approx(device.frame_mass_kg)
+    assert masses["device_right_arm"] == pytest.approx(device.arm_mass_kg)
+    assert masses["device_left_arm"] == pytest.approx(device.arm_mass_kg)
 
 
 def test_stoop_lift_is_feasible_and_close_to_the_person(stoop):
@@ -42,6 +54,7 @@ def test_stoop_lift_is_feasible_and_close_to_the_person(stoop):
     assert result.identification.marker_rms_m <= 0.02
     assert np.nanmax(result.identification.fit.residuals_m) <= 0.04
     assert quality.limit_violations == 0 and quality.velocity_violations == 0
+    assert quality.torque_joint == "WAIST_P" and quality.torque_ratio_max <= 1.0
     assert quality.com_margin_min_m >= 0.01 and quality.zmp_margin_min_m >= 0.01
     assert quality.foot_slip_max_m <= 0.002 and quality.foot_penetration_max_m <= 0.001
     assert quality.self_collision_min_m >= 0.0

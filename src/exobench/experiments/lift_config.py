@@ -46,11 +46,18 @@ class VectorFieldControllerConfig(StrictConfig):
         type: ``vector-field``.
         field: The vector field.
         tracker: Rate shaping.
+        own_share: The share of the torque the assisted joint needs that the robot gives itself,
+            as the person does who does not relax fully (METHOD.md Chapter 2: the user's own
+            torque with the device over the moment; `exobench human analyze` measures it) [-].
+            The field's curve is then the rest, ``(1 − own_share) f_trg(x)``: the robot moves on
+            once the device gives its share, not all of the torque. 0 is the thesis's relaxed
+            person.
     """
 
     type: Literal["vector-field"] = "vector-field"
     field: VectorFieldConfig = VectorFieldConfig()
     tracker: VectorFieldTrackerConfig = VectorFieldTrackerConfig()
+    own_share: float = Field(default=0.0, ge=0.0, lt=1.0)
 
 
 class TorqueTrackingControllerConfig(StrictConfig):

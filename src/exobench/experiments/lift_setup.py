@@ -74,8 +74,12 @@ class LiftSetup:
         self.field: VectorField | None = None
         self.controller: VectorFieldTracker | TorqueTrackingController
         if isinstance(config.controller, VectorFieldControllerConfig):
+            grid = self.reference.x_grid
+            on_path = self.path.joint_names.index(joint)
+            joint_rad = self.path.position(grid)[:, on_path]
+            device_share = 1.0 - config.controller.own_share
             self.field = VectorField(
-                self.reference.x_grid, self.reference.values[:, 0], config.controller.field
+                grid, device_share * self.reference.values[:, 0], config.controller.field, joint_rad
             )
             self.controller = VectorFieldTracker(
                 self.command,

@@ -5,6 +5,14 @@ trial goes the other way round (upright, bend, grasp, lift, upright), so the seq
 it at its deepest point (where the chest is lowest, with the right sole planted): the person's
 own lift from there to the end, a hold at the top that blends from the lift's last posture to
 the trial's first, and the person's own lowering from the start to the deepest point.
+
+``x`` of `JointPath` is time normalized over the sequence, and a person pauses: before bending,
+at the bottom (the grasp) and after rising. Kept as they are, the pauses take up ``x`` where the
+posture stays put, and the lift is squeezed into a short stretch of ``x`` where ``θ'(x)`` is
+steep, so the tracker's small corrections of ``x`` become large steps of the joint commands. So
+the lift and the lowering are each cut to where they move (the joint-space speed above
+`MOVING_SHARE` of its peak) and re-timed to a constant joint-space speed over the same moving
+duration: every stretch of ``x`` then moves the body alike, as on the built-in lift.
 """
 
 from __future__ import annotations
@@ -44,6 +52,9 @@ class RecordedMotionConfig(StrictConfig):
     hold_duration_s: float = Field(default=4.0, gt=0, le=60)
     min_depth_m: float = Field(default=0.1, gt=0)
 
+
+MOVING_SHARE = 0.05
+"""Joint-space speed, as a share of its peak, below which a part of the trial is a pause [-]."""
 
 CHEST_ABOVE_TRUNK_FRAME_M = 0.4
 """Where the chest is on the trunk frame's z axis (the shoulders of a 1.7 m humanoid) [m]."""
@@ -93,8 +104,8 @@ def lift_hold_lower(
     joints = trajectory.columns(robot.joint_names)
     times = trajectory.times_s
     rate = 1.0 / float(np.median(np.diff(times)))
-    lift = joints[bottom:]
-    lower = joints[: bottom + 1]
+    lift = uniform_speed(joints[bottom:])
+    lower = uniform_speed(joints[: bottom + 1])
     n_hold = max(round(config.hold_duration_s * rate), 2)
     blend = 0.5 - 0.5 * np.cos(np.pi * np.linspace(0.0, 1.0, n_hold))[:, None]
     hold = (1.0 - blend) * lift[-1] + blend * lower[0]
@@ -108,6 +119,30 @@ def lift_hold_lower(
         ("lower", t_hold, float(new_times[-1])),
     )
     return JointTrajectory(new_times, robot.joint_names, positions, phases)
+
+
+def uniform_speed(samples: FloatArray) -> FloatArray:
+    """A part of a motion cut to where it moves and re-timed to constant joint-space speed.
+
+    Args:
+        samples: (samples x joints) evenly timed joint angles [rad].
+
+    Returns:
+        The moving part, as many samples as it had, evenly spaced in joint-space arc length [rad].
+    """
+    steps = np.linalg.norm(np.diff(samples, axis=0), axis=1)
+    if steps.size == 0 or steps.max() <= 0.0:
+        return samples
+    moving = np.flatnonzero(steps > MOVING_SHARE * steps.max())
+    first, last = int(moving[0]), int(moving[-1]) + 1
+    part = samples[first : last + 1]
+    arc = np.concatenate([[0.0], np.cumsum(steps[first:last])])
+    even = np.linspace(0.0, arc[-1], part.shape[0])
+    # Arc length is increasing but may stall on a sample that does not move; keep the first.
+    keep = np.concatenate([[True], np.diff(arc) > 0])
+    return np.column_stack(
+        [np.interp(even, arc[keep], part[keep, j]) for j in range(part.shape[1])]
+    )
 
 
 def recorded_start(robot: RobotModel, sequence: JointTrajectory) -> StandingPosture:

@@ -14,6 +14,14 @@ unassisted would be "nearest" to the upright part of the curve and lift on its o
   `TorqueTrackingController` for the sign: over-support straightens, under-support bends);
   ``η'_i`` is the curve's slope over a window, so it does not vanish where the curve only starts
   to move. Where the curve is flat (a hold) there is no attraction.
+  The sign of ``SR(η')`` says which way along ``x`` a torque excess moves the body only where the
+  reference torque falls as the joint extends, as on the built-in lift. A person's lift need not
+  do that: lifting the load off the floor, the hips extend first and the trunk turns nearer the
+  horizontal, so the waist needs more torque for a while as it starts to extend. Given the
+  assisted joint's path ``θ_a(x)``, the direction is therefore taken from the body's side: a torque
+  excess ``τ̂ − f`` accelerates the joint in its own sign, which moves ``x`` in the sign of
+  ``(τ̂ − f) θ_a'(x)``, so the attraction is ``K_a |SR(η'_i)| sgn(θ_a'(x_i)) (η̂ − η_i)`` (the
+  same as above wherever ``η'`` and ``θ_a'`` have opposite signs).
 - flow ``K_f t_i``, ``t_i`` the unit tangent at ``a_i``: it carries the state forward through
   holds; on steep parts its x-component ``1/√(1 + η'²)`` is small, so it cannot lift the robot.
 The x-component drives ``x``; the η-component is drawn in the field but not used (``η̂`` is
@@ -68,6 +76,14 @@ class FieldVector:
     index: int
 
 
+def _windowed_slope(x: FloatArray, values: FloatArray, window: float) -> FloatArray:
+    """``d values / dx`` over ``[x − window, x + window]`` (clipped to [0, 1]) at each point."""
+    ahead_x, behind_x = np.minimum(x + window, 1.0), np.maximum(x - window, 0.0)
+    rise = np.interp(ahead_x, x, values) - np.interp(behind_x, x, values)
+    slope: FloatArray = rise / (ahead_x - behind_x)
+    return slope
+
+
 class VectorField:
     """The field around a reference curve ``f_trg(x)``.
 
@@ -75,10 +91,16 @@ class VectorField:
         x_grid: Path parameters of the curve points, increasing in [0, 1].
         torque_Nm: ``f_trg`` at those points [N·m].
         config: Gains and metric.
+        joint_rad: The assisted joint's ``θ_a`` at those points [rad] (None: the direction of
+            the attraction from the sign of ``η'`` alone, as in the thesis).
     """
 
     def __init__(
-        self, x_grid: FloatArray, torque_Nm: FloatArray, config: VectorFieldConfig | None = None
+        self,
+        x_grid: FloatArray,
+        torque_Nm: FloatArray,
+        config: VectorFieldConfig | None = None,
+        joint_rad: FloatArray | None = None,
     ) -> None:
         self.config = config or VectorFieldConfig()
         x = np.asarray(x_grid, dtype=float)
@@ -92,15 +114,20 @@ class VectorField:
         self.span = span if span > 0 else 1.0
         self.eta = (torque - self.torque_lo) / self.span
         w = self.config.slope_window
-        ahead = np.interp(np.minimum(x + w, 1.0), x, self.eta)
-        behind = np.interp(np.maximum(x - w, 0.0), x, self.eta)
-        self.slope = (ahead - behind) / (np.minimum(x + w, 1.0) - np.maximum(x - w, 0.0))
+        self.slope = _windowed_slope(x, self.eta, w)
         step = np.diff(np.column_stack([x, self.eta]), axis=0)
         step = np.vstack([step, step[-1:]])
         self.tangent = step / np.linalg.norm(step, axis=1, keepdims=True)
         self.tree = KDTree(np.column_stack([self.config.x_weight * x, self.eta]))
         k = self.config.sr_damping
-        self._sr = (self.slope / (self.slope**2 + k)).tolist()
+        sr = self.slope / (self.slope**2 + k)
+        if joint_rad is not None:
+            joint = np.asarray(joint_rad, dtype=float)
+            if joint.shape != x.shape:
+                raise InvalidParameterError("the assisted joint's path needs one angle per point")
+            # Over-support (η̂ < η) must move x the way the excess turns the joint: -sgn(θ_a').
+            sr = -np.abs(sr) * np.sign(_windowed_slope(x, joint, w))
+        self._sr = sr.tolist()
         self._eta = self.eta.tolist()
         self._tangent = self.tangent.tolist()
         self._query = np.zeros((1, 2))

@@ -6,8 +6,10 @@ the joints follow the identified angles (posture task, low-passed against marker
 soles stay flat where they were planted on the floor (high-cost frame tasks), the joint
 position and velocity limits hold (Pink's limits), the centre of mass stays inside the support
 polygon shrunk by the margin (`CenterOfMassSupportLimit`, an inequality: it does nothing while
-the CoM is well inside, so it never resists a balanced motion), and a control barrier keeps the
-links that may touch apart (`SelfCollisionModel`, Pink's self-collision barrier).
+the CoM is well inside, so it never resists a balanced motion), the torques that hold each
+posture stay within a share of the motors' effort limits (`StaticTorqueLimit`), and a control
+barrier keeps the links that may touch apart (`SelfCollisionModel`, Pink's self-collision
+barrier).
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ from exobench.errors import RetargetError
 from exobench.io.config_file import StrictConfig
 from exobench.retarget.com_support_limit import CenterOfMassSupportLimit
 from exobench.retarget.self_collision import SelfCollisionModel
+from exobench.retarget.static_torque_limit import StaticTorqueLimit
 from exobench.retarget.support_polygon import SupportPolygon
 from exobench.robot.dynamics import frame_placement
 from exobench.robot.floating_base import configuration_with_foot_fixed
@@ -44,15 +47,18 @@ class FeasibilityConfig(StrictConfig):
         output_cutoff_hz: Low-pass cutoff of the solved joint angles [Hz]: the per-frame QPs
             chatter where a limit or the barrier engages, and a ZMP from differentiated angles
             shows it; lifting moves below it.
+        effort_ratio: Share of each effort limit the torque holding a posture may take (the
+            rest is left to the motion's dynamics and to the evaluation's tracker) [-].
         iterations: IK iterations per frame.
         foot_cost: Cost of the sole tasks (the posture task costs 1) [-].
         self_collision_min_m: Least distance kept between links that may touch [m].
         self_collision_pairs: How many of the closest pairs the barrier watches per step.
     """
 
-    com_margin_m: float = Field(default=0.025, ge=0.0, le=0.05)
+    com_margin_m: float = Field(default=0.05, ge=0.0, le=0.1)
     smoothing_cutoff_hz: float = Field(default=6.0, gt=0.0)
     output_cutoff_hz: float = Field(default=2.0, gt=0.0)
+    effort_ratio: float = Field(default=0.85, gt=0.0, le=1.0)
     iterations: int = Field(default=3, ge=1, le=20)
     foot_cost: float = Field(default=100.0, gt=0.0)
     self_collision_min_m: float = Field(default=0.01, ge=0.0, le=0.1)
@@ -174,15 +180,19 @@ def make_feasible(
     position_limit = ConfigurationLimit(model)
     velocity_limit = VelocityLimit(model)
     balance = CenterOfMassSupportLimit(polygon, config.com_margin_m)
+    torque = StaticTorqueLimit(robot, config.effort_ratio)
 
     def step_velocity(dt: float, limits: list[Limit]) -> FloatArray:
         # Where the constraints cannot all hold in one step (the CoM too far out for the
         # joints' speed, a barrier against a limit), the softest ones yield in turn: first the
-        # barrier, then the balance inequality. The quality check then reports what failed.
+        # barrier, then the torque bound, then the balance inequality. The quality check then
+        # reports what failed.
+        hard = [lim for lim in limits if lim is not torque]
         attempts: list[tuple[list[Limit], list[Any]]] = [
             (limits, [barrier]),
             (limits, []),
-            ([lim for lim in limits if lim is not balance], []),
+            (hard, []),
+            ([lim for lim in hard if lim is not balance], []),
         ]
         for chosen, barriers in attempts:
             try:
@@ -213,11 +223,11 @@ def make_feasible(
             configuration.update(q)
 
     # Settle the first frame onto the floor (no velocity limit: this is the start, not a move).
-    solve(wanted[0], 0.01, 100, [position_limit, balance])
+    solve(wanted[0], 0.01, 100, [position_limit, balance, torque])
     solved = np.zeros_like(wanted)
     step = 1.0 / rate_hz / config.iterations
     for t in range(wanted.shape[0]):
-        solve(wanted[t], step, config.iterations, [position_limit, velocity_limit, balance])
+        solve(wanted[t], step, config.iterations, [position_limit, velocity_limit, balance, torque])
         solved[t] = configuration.q
     # The QPs' chatter out (zero phase), the joints back in their limits, and the base where
     # the right sole stays planted.

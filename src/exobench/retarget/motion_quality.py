@@ -1,9 +1,11 @@
-"""How feasible a robot motion is: limits, balance (CoM and ZMP), planted soles, self-collision.
+"""How feasible a robot motion is: limits, torques, balance (CoM and ZMP), soles, self-collision.
 
 The ZMP is the model's: the ground wrench that the whole-body dynamics need along the trajectory
 (Pinocchio's RNEA on the free-flyer, velocities and accelerations by central differences on the
 configuration manifold), put on the floor ``z = 0``: ``x = −n_y / f_z``, ``y = n_x / f_z`` with
-the moment ``n`` about the world origin.
+the moment ``n`` about the world origin. The same RNEA gives the torques of the joints that no
+contact enters (`contact_free_joints`: the waist, the neck, the arms), which the motors must give
+along the motion; they are compared with the effort limits.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from exobench.retarget.self_collision import SelfCollisionModel
+from exobench.retarget.static_torque_limit import contact_free_joints
 from exobench.retarget.support_polygon import SupportPolygon
 from exobench.robot.dynamics import center_of_mass, frame_placement
 from exobench.robot.model import RobotModel
@@ -30,6 +33,9 @@ class MotionQuality:
         frames: Number of frames.
         limit_violations: Joint samples outside the position limits.
         velocity_violations: Joint samples faster than the velocity limits.
+        torque_ratio_max: Largest torque of a contact-free joint along the motion over its
+            effort limit [-] (above 1: the motors cannot give it).
+        torque_joint: The joint at that ratio.
         com_margin_min_m: Least distance of the CoM inside the support polygon [m].
         zmp_margin_min_m: Least distance of the ZMP inside the support polygon [m].
         foot_slip_max_m: Largest horizontal displacement of a planted sole [m].
@@ -44,6 +50,8 @@ class MotionQuality:
     frames: int
     limit_violations: int
     velocity_violations: int
+    torque_ratio_max: float
+    torque_joint: str
     com_margin_min_m: float
     zmp_margin_min_m: float
     foot_slip_max_m: float
@@ -55,12 +63,31 @@ class MotionQuality:
     worst_frame: dict[str, int]
 
 
-def zero_moment_point(robot: RobotModel, q: FloatArray, rate_hz: float) -> FloatArray:
-    """The ZMP of the model along a trajectory (frames x 2) [m]."""
+@dataclass(frozen=True)
+class MotionDynamics:
+    """What the whole-body dynamics need along a motion.
+
+    Attributes:
+        zmp_m: (frames x 2) the ZMP [m] (NaN where the ground carries nothing).
+        torque_ratio: (frames x contact-free joints) each joint's torque over its effort limit.
+        joints: The contact-free joints, in the columns' order.
+    """
+
+    zmp_m: FloatArray
+    torque_ratio: FloatArray
+    joints: tuple[str, ...]
+
+
+def motion_dynamics(robot: RobotModel, q: FloatArray, rate_hz: float) -> MotionDynamics:
+    """The ZMP and the contact-free joints' torques of the model along a trajectory."""
     model, data = robot.pinocchio, robot.create_data()
+    joints = tuple(contact_free_joints(robot))
+    rows = [robot.base_dofs + robot.joint_index(j) for j in joints]
+    effort = robot.joint_effort_limits()[[robot.joint_index(j) for j in joints]]
     dt = 1.0 / rate_hz
     n = q.shape[0]
     zmp = np.zeros((n, 2))
+    ratio = np.zeros((n, len(joints)))
     for t in range(n):
         before, after = q[max(t - 1, 0)], q[min(t + 1, n - 1)]
         span = (min(t + 1, n - 1) - max(t - 1, 0)) * dt
@@ -69,12 +96,13 @@ def zero_moment_point(robot: RobotModel, q: FloatArray, rate_hz: float) -> Float
         backward = pin.difference(model, before, q[t])
         a = (forward - backward) / dt**2 if 0 < t < n - 1 else np.zeros(model.nv)
         tau = pin.rnea(model, data, q[t], v, a)
+        ratio[t] = np.abs(tau[rows]) / effort
         # The free-flyer's wrench is in the base frame, about the base origin.
         base = pin.XYZQUATToSE3(q[t][:7])
         force = base.rotation @ tau[:3]
         moment = base.rotation @ tau[3:6] + np.cross(base.translation, force)
         zmp[t] = (-moment[1] / force[2], moment[0] / force[2]) if force[2] > 1e-6 else np.nan
-    return zmp
+    return MotionDynamics(zmp, ratio, joints)
 
 
 def zmp_margins(zmp: FloatArray, polygon: SupportPolygon) -> FloatArray:
@@ -89,11 +117,20 @@ def at_pace(
     rate_hz: float,
     polygon: SupportPolygon,
 ) -> MotionQuality:
-    """The same figures for the motion played at another frame rate (only the ZMP changes)."""
-    zmp = zero_moment_point(robot, q, rate_hz)
-    margin = zmp_margins(zmp, polygon)
-    worst = quality.worst_frame | {"zmp_margin": int(np.argmin(margin))}
-    return replace(quality, zmp_margin_min_m=float(margin.min()), zmp_m=zmp, worst_frame=worst)
+    """The same figures for the motion played at another frame rate (the dynamics change)."""
+    dynamics = motion_dynamics(robot, q, rate_hz)
+    margin = zmp_margins(dynamics.zmp_m, polygon)
+    ratio = dynamics.torque_ratio
+    frame, joint = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+    worst = quality.worst_frame | {"zmp_margin": int(np.argmin(margin)), "torque": int(frame)}
+    return replace(
+        quality,
+        zmp_margin_min_m=float(margin.min()),
+        zmp_m=dynamics.zmp_m,
+        torque_ratio_max=float(dynamics.torque_ratio[frame, joint]),
+        torque_joint=dynamics.joints[joint],
+        worst_frame=worst,
+    )
 
 
 def assess_motion(
@@ -124,9 +161,13 @@ def assess_motion(
     velocity = np.abs(np.diff(joints, axis=0)) * rate_hz
     too_fast = velocity > model.velocityLimit[6:] * (1 + 1e-6)
     com = np.array([center_of_mass(robot, data, q_t)[:2] for q_t in q])
-    zmp = zero_moment_point(robot, q, rate_hz)
+    dynamics = motion_dynamics(robot, q, rate_hz)
+    zmp = dynamics.zmp_m
     com_margin = np.array([polygon.margin(c) for c in com])
     zmp_margin = zmp_margins(zmp, polygon)
+    torque_frame, torque_joint = np.unravel_index(
+        int(np.argmax(dynamics.torque_ratio)), dynamics.torque_ratio.shape
+    )
     slip = np.zeros(q.shape[0])
     depth = np.zeros(q.shape[0])
     for t, q_t in enumerate(q):
@@ -145,6 +186,8 @@ def assess_motion(
         frames=q.shape[0],
         limit_violations=int(outside.sum()),
         velocity_violations=int(too_fast.sum()),
+        torque_ratio_max=float(dynamics.torque_ratio[torque_frame, torque_joint]),
+        torque_joint=dynamics.joints[torque_joint],
         com_margin_min_m=float(com_margin.min()),
         zmp_margin_min_m=float(zmp_margin.min()),
         foot_slip_max_m=float(slip.max()),
@@ -160,5 +203,6 @@ def assess_motion(
             "self_collision": worst_collision,
             "limits": int(np.argmax(outside.any(axis=1))) if outside.any() else -1,
             "velocity": int(np.argmax(too_fast.any(axis=1))) + 1 if too_fast.any() else -1,
+            "torque": int(torque_frame),
         },
     )

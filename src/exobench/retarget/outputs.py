@@ -48,6 +48,8 @@ def retarget_summary(
         },
         "limit_violations": quality.limit_violations,
         "velocity_violations": quality.velocity_violations,
+        "torque_ratio_max": quality.torque_ratio_max,
+        "torque_joint": quality.torque_joint,
         "com_margin_min_m": quality.com_margin_min_m,
         "zmp_margin_min_m": quality.zmp_margin_min_m,
         "zmp_margin_min_at_recorded_pace_m": result.quality_at_recorded_pace.zmp_margin_min_m,

@@ -3,10 +3,12 @@
 1. The recording's markers are mapped to landmarks on the robot (`MarkerMap`).
 2. The morphing and the motion are identified together (`identify_morphing`).
 3. The motion is made feasible on the real robot with the load and the device as point masses
-   (`make_feasible`): planted soles, limits, CoM margin, no self-collision.
-4. Its feasibility is measured (`assess_motion`). Where only the model's ZMP leaves the support
-   polygon, the motion is too fast for the robot's balance at the person's pace: it is slowed
-   by the smallest factor that brings the ZMP inside (`time_scale`), and the verdict says so.
+   (`make_feasible`): planted soles, limits, static torques within the motors', CoM margin, no
+   self-collision.
+4. Its feasibility is measured (`assess_motion`). Where the model's ZMP leaves the support
+   polygon, or a joint needs more torque than its motor gives, the motion is too fast for the
+   robot at the person's pace: it is slowed by the smallest factor that brings both within
+   bounds (`time_scale`), and the verdict says so.
    Anything else that fails is named in the verdict with the frames and times where it does.
 """
 
@@ -49,6 +51,8 @@ class RetargetConfig(StrictConfig):
         feasibility: The feasibility stage.
         com_margin_min_m: Least CoM margin the verdict accepts [m].
         zmp_margin_min_m: Least ZMP margin the verdict accepts [m].
+        torque_ratio_max: Largest share of an effort limit a joint's torque may take along the
+            motion [-].
         foot_slip_max_m: Largest planted-sole slip the verdict accepts [m].
         self_collision_min_m: Least link distance the verdict accepts [m].
         marker_rms_max_m: Largest marker RMS after morphing the verdict accepts [m].
@@ -61,6 +65,7 @@ class RetargetConfig(StrictConfig):
     feasibility: FeasibilityConfig = FeasibilityConfig()
     com_margin_min_m: float = Field(default=0.01, ge=0.0)
     zmp_margin_min_m: float = Field(default=0.01, ge=0.0)
+    torque_ratio_max: float = Field(default=1.0, gt=0.0, le=1.0)
     foot_slip_max_m: float = Field(default=0.002, gt=0.0)
     self_collision_min_m: float = Field(default=0.0, ge=0.0)
     marker_rms_max_m: float = Field(default=0.02, gt=0.0)
@@ -149,6 +154,13 @@ def moving_feet(
     return moved
 
 
+def _on_a_leg(model: pin.Model, link: str, robot: RobotModel) -> bool:
+    """Whether a link is on the chain from the pelvis to a sole (the pelvis excluded)."""
+    joint = model.frames[model.getFrameId(link)].parentJoint
+    sole_joints = [model.frames[robot.frame_id(s.frame)].parentJoint for s in robot.soles.values()]
+    return joint > 1 and any(joint in model.supports[j] for j in sole_joints)
+
+
 def _problems(
     quality: MotionQuality,
     identification: IdentificationResult,
@@ -156,6 +168,7 @@ def _problems(
     rate_hz: float,
     time_scale: float | None,
     feet_moved: dict[str, tuple[float, int]],
+    legs_seen: bool,
 ) -> list[str]:
     def at(name: str) -> str:
         frame = quality.worst_frame[name]
@@ -182,7 +195,13 @@ def _problems(
             f"support polygon's edge ({at('com_margin')}; "
             f"margin {100 * config.com_margin_min_m:.1f} cm)"
         )
-    if time_scale is None:
+    if quality.torque_ratio_max > config.torque_ratio_max:
+        problems.append(
+            f"{quality.torque_joint} needs {100 * quality.torque_ratio_max:.0f} % of its effort "
+            f"limit ({at('torque')}; the motors give at most "
+            f"{100 * config.torque_ratio_max:.0f} %)"
+        )
+    if time_scale is None and quality.zmp_margin_min_m < config.zmp_margin_min_m:
         margin = quality.zmp_margin_min_m
         where = (
             f"leaves the support polygon by {-100 * margin:.1f} cm"
@@ -192,6 +211,11 @@ def _problems(
         )
         problems.append(
             f"the ZMP {where} even at {TIME_SCALES[-1]:g} times slower ({at('zmp_margin')})"
+        )
+    if not legs_seen:
+        problems.append(
+            "no marker is on a leg: the recording does not say where the person stands (a seated "
+            "or upper-body recording); the robot stands on its soles under its pelvis"
         )
     for side, (moved, frame) in feet_moved.items():
         problems.append(
@@ -262,12 +286,16 @@ def retarget_markers(
     for scale in TIME_SCALES:
         if scale != 1.0:
             quality = at_pace(recorded, robot, feasible.q, rate / scale, feasible.polygon)
-        if quality.zmp_margin_min_m >= config.zmp_margin_min_m:
+        if (
+            quality.zmp_margin_min_m >= config.zmp_margin_min_m
+            and quality.torque_ratio_max <= config.torque_ratio_max
+        ):
             time_scale = scale
             break
     soles = {side: sole.link for side, sole in robot.soles.items()}
     moved = moving_feet([site.link for site in sites], soles, positions, config.planted_foot_max_m)
-    problems = _problems(quality, identification, config, rate, time_scale, moved)
+    legs_seen = any(_on_a_leg(model, site.link, robot) for site in sites)
+    problems = _problems(quality, identification, config, rate, time_scale, moved, legs_seen)
     scale = time_scale or 1.0
     times = markers.first_time_s + scale * np.arange(feasible.q.shape[0]) / rate
     trajectory = JointTrajectory(times - times[0], robot.joint_names, feasible.q[:, 7:])

@@ -3,8 +3,10 @@
 The load is scaled by the robot's mass over the person's, so that it is the same share of body
 weight on both: that keeps the load's part of the lumbar moment and of the balance problem in
 proportion (a 10 kg load is 13 % of a 75 kg person and becomes 8.3 kg on the 62.4 kg JVRC-1).
-It is split over the wrists. The device the robot wears is the simulated one, so its own mass
-is used, as a point mass on the back of the trunk, not the person's device.
+It is split over the wrists. The device the robot wears is the simulated one, so its own masses
+are used, not the person's device: its back frame as a point mass on the trunk and each thigh
+arm on its thigh (the defaults are the simulated pneumatic device's, `LumbarFrameConfig`; a test
+keeps them equal).
 """
 
 from __future__ import annotations
@@ -18,17 +20,34 @@ from exobench.robot.robot_config import wrist_loads
 
 
 class WornDeviceMass(StrictConfig):
-    """The mass of the device the robot wears, for the retargeting's balance.
+    """The masses of the device the robot wears, for the retargeting's balance.
 
     Attributes:
-        mass_kg: Its mass [kg] (the simulated pneumatic device's frame: 2.5 kg).
-        frame: The robot frame that carries it.
-        offset_m: Its centre in that frame [m].
+        mass_kg: Its total mass [kg] (the simulated lumbar device: 5 kg).
+        arm_mass_fraction: Share of it in each thigh arm [-].
+        frame: The robot frame that carries the back frame.
+        offset_m: The back frame's centre of mass in that frame [m].
+        arm_offset_m: Each thigh arm's centre of mass in its thigh's frame [m].
     """
 
-    mass_kg: float = Field(default=2.5, ge=0.0, le=50.0)
+    mass_kg: float = Field(default=5.0, ge=0.0, le=50.0)
+    arm_mass_fraction: float = Field(default=0.12, ge=0.0, lt=0.5)
     frame: str = "trunk"
-    offset_m: tuple[float, float, float] = (-0.15, 0.0, 0.2)
+    offset_m: tuple[float, float, float] = (-0.14, 0.0, 0.06)
+    arm_offset_m: tuple[float, float, float] = (0.0, 0.0, -0.1)
+
+    def point_masses(self) -> list[PointMass]:
+        """The back frame and the two thigh arms as point masses."""
+        if self.mass_kg <= 0:
+            return []
+        arm = self.mass_kg * self.arm_mass_fraction
+        masses = [PointMass("device_back", self.frame, self.mass_kg - 2 * arm, self.offset_m)]
+        if arm > 0:
+            masses += [
+                PointMass(f"device_{side}_arm", f"{side}_thigh", arm, self.arm_offset_m)
+                for side in ("right", "left")
+            ]
+        return masses
 
 
 def robot_load_kg(load_kg: float, person_mass_kg: float | None, robot_mass_kg: float) -> float:
@@ -46,6 +65,6 @@ def with_load_and_device(
 ) -> RobotModel:
     """The robot carrying ``load_kg`` (split over the wrists) and the device as point masses."""
     masses = wrist_loads(load_kg / 2.0)
-    if device is not None and device.mass_kg > 0:
-        masses.append(PointMass("device_back", device.frame, device.mass_kg, device.offset_m))
+    if device is not None:
+        masses += device.point_masses()
     return robot.with_point_masses(masses) if masses else robot

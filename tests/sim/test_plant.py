@@ -135,3 +135,29 @@ def test_robot_on_a_stand_hangs_still_with_unloaded_feet():
     for wrench in sensors.foot_wrenches.values():
         np.testing.assert_allclose(wrench.force_N, 0.0, atol=1e-6)
     np.testing.assert_allclose(plant.truth.as_array()[-1, 1:4], [0, 0, 1.2], atol=1e-12)
+
+
+@pytest.mark.parametrize("settle_s", [0.0, 1.0], ids=["from-rest", "pre-settled"])
+def test_a_pre_settled_start_has_no_transient(jvrc_loaded, settle_s):
+    from exobench.robot.floating_base import configuration_with_foot_fixed
+
+    robot = jvrc_loaded
+    joints = solve_standing_posture(robot).joint_positions.copy()
+    joints[robot.joint_index("WAIST_P")] = 0.7  # bent: the waist holds about 60 N·m
+    q = configuration_with_foot_fixed(robot, joints, "right_sole", pin.SE3.Identity())
+    plant = MujocoPlant(build_scene(robot, SimConfig(settle_s=settle_s)), q)
+    waist = robot.joint_index("WAIST_P")
+    torques, speeds = [], []
+    for _ in range(100):  # 0.5 s
+        sensors = plant.read()
+        torques.append(sensors.joint_torques_Nm[waist])
+        speeds.append(np.abs(sensors.joint_velocities_rad_s).max())
+        plant.command(JointCommand(positions_rad=joints))
+    swing = max(torques) - min(torques)
+    assert plant.truth.as_array()[0, 0] == pytest.approx(0.0, abs=1e-9)
+    if settle_s > 0:
+        # Settled before t = 0: the holding torque is there from the first reading, and stays.
+        assert swing < 2.0 and max(speeds) < 0.02
+    else:
+        # From rest the servo must first sag into the load: a transient of tens of N·m.
+        assert swing > 20.0

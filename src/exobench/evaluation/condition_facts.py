@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from typing import Any
 
 
@@ -35,6 +35,10 @@ class ConditionFacts:
         controller: The tracker of step 1.
         load_kg_per_wrist: Mass at each wrist [kg].
         target_pressure_MPa: The device's regulated pressure (None: not pneumatic) [MPa].
+        replay_max_error_deg: Largest gap between step 2's and step 1's measured angle of the
+            assisted joint [°].
+        replay_max_error_deg_by_joint: The same for every joint [°].
+        replays: Replays run in step 2 (the first and its corrections).
         rendered: The strip, when rendering was asked for (None: it was not).
     """
 
@@ -49,6 +53,9 @@ class ConditionFacts:
     controller: str
     load_kg_per_wrist: float
     target_pressure_MPa: float | None
+    replay_max_error_deg: float = 0.0
+    replay_max_error_deg_by_joint: dict[str, float] = field(default_factory=dict)
+    replays: int = 1
     rendered: StripOutcome | None = None
 
     def as_json(self) -> dict[str, Any]:

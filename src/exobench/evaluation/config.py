@@ -54,6 +54,10 @@ class EvaluationConfig(StrictConfig):
             ``playback``: the servos play the motion at its sampled timing while the device acts
             (a passive device supports but does not drive the motion).
         playback_start_s: When the playback starts [s].
+        replay_corrections: Replays of step 2 after the first, each correcting the torques fed
+            forward to its servos by what the last one needed (`replay_measured_angles`; 0: one
+            replay with step 1's measured torques fed forward).
+        replay_correction_cutoff_hz: Low-pass cutoff of those corrections [Hz].
         duration_s: Length of each step [s].
         motion: The built-in lift, or a recorded one (a retargeted trial's ``trajectory.csv``,
             made into the lift–hold–lower sequence: `RecordedMotionConfig`).
@@ -69,6 +73,8 @@ class EvaluationConfig(StrictConfig):
     controller: ControllerConfig = VectorFieldControllerConfig()
     step1: Literal["tracker", "playback"] = "tracker"
     playback_start_s: float = Field(default=3.0, ge=0)
+    replay_corrections: int = Field(default=1, ge=0, le=10)
+    replay_correction_cutoff_hz: float = Field(default=1.0, gt=0.0, le=20.0)
     duration_s: float = Field(default=20.0, gt=0, le=600)
     motion: LiftMotionConfig | RecordedMotionConfig = LiftMotionConfig()
     robot: RobotConfig = RobotConfig()

@@ -22,15 +22,15 @@ from exobench.control.servo import TrajectoryPlaybackController
 from exobench.evaluation.assist_extraction import device_force_at, extract_assist
 from exobench.evaluation.condition_facts import ConditionFacts, StripOutcome
 from exobench.evaluation.config import ConditionConfig, EvaluationConfig
+from exobench.evaluation.exact_replay import replay_measured_angles
 from exobench.experiments.lift_run import lift_scenario
 from exobench.experiments.lift_setup import LiftSetup
 from exobench.experiments.path_run import PathRunRecording, run_path_scenario
 from exobench.experiments.path_state_recorder import CONTROLLER_COLUMNS
 from exobench.experiments.posture_strip import render_strip, strip_postures
-from exobench.experiments.scenario import Scenario, ScenarioRun, run_scenario
+from exobench.experiments.scenario import Scenario, ScenarioRun
 from exobench.experiments.sensor_table import sensor_columns
 from exobench.io.timeseries import write_timeseries_csv
-from exobench.motion.trajectory import JointTrajectory
 
 
 def run_condition(
@@ -59,18 +59,18 @@ def run_condition(
     with_device = step1.run.series
     columns = sensor_columns(robot)
 
-    # Step 2: the same world without the device, the servos replaying step 1's encoders.
-    angles = [columns.index(f"jointAngles_{n}_rad") for n in robot.joint_names]
-    measured = JointTrajectory(with_device[:, 0], robot.joint_names, with_device[:, angles])
-    playback = TrajectoryPlaybackController(
-        measured, robot.joint_names, setup.start.joint_positions
+    # Step 2: the same world without the device, the servos replaying step 1's encoders until
+    # they reach them (`replay_measured_angles`).
+    replayed = replay_measured_angles(
+        scenario,
+        with_device,
+        config.replay_corrections,
+        f"{condition.name} step 2/2 (replay)",
+        show_progress,
+        config.replay_correction_cutoff_hz,
     )
-    step2 = run_scenario(
-        scenario.without_devices(playback),
-        steps=with_device.shape[0] - 1,
-        label=f"{condition.name} step 2/2 (playback)",
-        show_progress=show_progress,
-    )
+    step2 = replayed.run
+    errors_deg = np.degrees(replayed.max_error_rad)
 
     # Step 3, on the common time base of the control periods.
     assist = extract_assist(with_device, step2.series, columns, robot.joint_names)
@@ -87,6 +87,11 @@ def run_condition(
         controller=run.controller.type,
         load_kg_per_wrist=run.load_kg_per_wrist,
         target_pressure_MPa=getattr(run.device, "target_pressure_MPa", None),
+        replay_max_error_deg=float(errors_deg[robot.joint_index(setup.joint)]),
+        replay_max_error_deg_by_joint=dict(
+            zip(robot.joint_names, errors_deg.tolist(), strict=True)
+        ),
+        replays=replayed.replays,
     )
     if config.render:
         chosen = strip_postures(step1.postures, setup.lift_end_x, setup.path)

@@ -126,6 +126,10 @@ class SimConfig(StrictConfig):
         joints: Joint dynamics.
         contact: Foot–floor contact.
         noise: Sensor noise.
+        settle_s: Pre-settled start: for this long before ``t = 0`` the servos hold the start
+            posture with the loads and devices on (no device switched), starting from that
+            posture sagged by the torques that hold it, so that no settling transient reaches
+            ``t ≥ 0``; nothing of it is logged [s] (0: start at rest in the posture itself).
     """
 
     physics_dt_s: float = Field(default=0.001, gt=0, le=0.01)
@@ -136,6 +140,7 @@ class SimConfig(StrictConfig):
     joints: JointDynamicsConfig = JointDynamicsConfig()
     contact: ContactConfig = ContactConfig()
     noise: NoiseConfig = NoiseConfig()
+    settle_s: float = Field(default=1.0, ge=0.0, le=10.0)
 
     @model_validator(mode="after")
     def _period_is_multiple_of_step(self) -> SimConfig:

@@ -7,13 +7,29 @@ import numpy as np
 from numpy.typing import NDArray
 
 from exobench.errors import SimulationError
+from exobench.robot.dynamics import frame_placement
+from exobench.robot.floating_base import configuration_with_foot_fixed
 from exobench.robot.interface import JointCommand, Sensors, Wrench
+from exobench.robot.model import RobotModel
+from exobench.robot.standing_torques import standing_joint_torques
 from exobench.sim.ground_truth import GroundTruthLog, RowLog
 from exobench.sim.joint_servo import JointServo
 from exobench.sim.scene import Scene
 from exobench.sim.sensor_noise import SensorNoise
 
 FloatArray = NDArray[np.float64]
+
+
+def sagged_start(robot: RobotModel, q: FloatArray, kp: FloatArray) -> FloatArray:
+    """``q`` with each joint where its servo holds it under the torque that holds the posture.
+
+    Each joint at ``θ − τ/kp``, ``τ`` the torques that hold the posture on both soles
+    (`standing_joint_torques`); the base moved so that the right sole stays where it is.
+    """
+    torques = standing_joint_torques(robot, q)
+    sole = frame_placement(robot, robot.create_data(), q, "right_sole")
+    sagged = robot.joint_positions(q) - torques / kp
+    return configuration_with_foot_fixed(robot, sagged, "right_sole", sole)
 
 
 class MujocoPlant:
@@ -90,26 +106,64 @@ class MujocoPlant:
     def reset(self, q: FloatArray) -> None:
         """Put the robot at rest in configuration ``q`` with the servos holding it.
 
+        With ``settle_s`` in the sim config, the robot starts from ``q`` sagged into its servos
+        by the torques that hold it (`standing_joint_torques`, the right sole kept where it is)
+        and settles for ``settle_s`` before ``t = 0``, the servos holding ``q``'s joints.
+
         Args:
             q: Configuration in Pinocchio's convention.
         """
         robot = self.scene.robot
         mujoco.mj_resetData(self.model, self.data)
-        joints = robot.joint_positions(np.asarray(q, dtype=float))
+        q = np.asarray(q, dtype=float)
+        joints = robot.joint_positions(q)
+        settle_s = self.scene.config.settle_s
+        start = q
+        if settle_s > 0 and self.scene.free_joint:
+            start = sagged_start(robot, q, self.scene.kp)
         if self.scene.free_joint:
-            self.data.qpos[0:3] = q[0:3]
-            x, y, z, w = q[3:7]
+            self.data.qpos[0:3] = start[0:3]
+            x, y, z, w = start[3:7]
             self.data.qpos[3:7] = [w, x, y, z]
-        self.data.qpos[self.scene.qpos_index] = joints
+        self.data.qpos[self.scene.qpos_index] = robot.joint_positions(start)
         self.servo.reset(joints)
         self.servo.apply(self.data, 1.0)
         mujoco.mj_kinematics(self.model, self.data)
         for device in self.scene.devices:
             device.reset(self.data)
         mujoco.mj_forward(self.model, self.data)
+        if settle_s > 0:
+            self._settle(settle_s)
         self.noise.reset()
         self.truth = self._new_truth_log()
         self.device_truth = self._new_device_log()
+
+    def _settle(self, duration_s: float) -> None:
+        """Step the world for ``duration_s``, the servos holding their targets, unlogged.
+
+        It ends at ``t = 0``: the devices see negative times, so no switch event fires.
+        """
+        model, data, devices = self.model, self.data, self.scene.devices
+        dt = model.opt.timestep
+        steps = max(round(duration_s / dt), 1)
+        data.time = -steps * dt
+        for _ in range(steps):
+            self.servo.apply(data, 1.0)
+            if devices:
+                mujoco.mj_step1(model, data)
+                data.qfrc_applied[:] = 0.0
+                for device in devices:
+                    device.step(data, dt)
+                mujoco.mj_step2(model, data)
+            else:
+                mujoco.mj_step(model, data)
+        data.time = 0.0
+        mujoco.mj_forward(model, data)
+        if not np.all(np.isfinite(data.qpos)):
+            raise SimulationError(
+                "the start posture diverged while settling",
+                hint="check the start posture and the servo gains",
+            )
 
     def read(self) -> Sensors:
         """The sensors at the current time, with noise."""

@@ -256,13 +256,12 @@ def _cmd_human_analyze(args: argparse.Namespace) -> int:
 
 
 def _cmd_retarget(args: argparse.Namespace) -> int:
-    import time
 
     from exobench.io.run_directory import check_new_run_directory, run_directory
     from exobench.retarget.outputs import write_retarget
     from exobench.retarget.recording import file_recording, session_recording
-    from exobench.retarget.retargeting import RetargetConfig, retarget_markers
-    from exobench.retarget.robot_loads import WornDeviceMass, robot_load_kg, with_load_and_device
+    from exobench.retarget.retargeting import RetargetConfig
+    from exobench.retarget.trial_retargeting import retarget_recording
     from exobench.robot.robot_config import RobotConfig
 
     if args.input.suffix.lower() in (".yaml", ".yml"):
@@ -281,23 +280,16 @@ def _cmd_retarget(args: argparse.Namespace) -> int:
         recording = replace(recording, load_kg=args.load_kg)
     config = RetargetConfig(marker_map=args.markers, frame_step=args.frame_step)
     check_new_run_directory(args.out, args.overwrite)
-    robot = RobotConfig().load(False, 0.0)
-    load = robot_load_kg(recording.load_kg, recording.person_mass_kg, robot.total_mass_kg)
-    device = WornDeviceMass() if recording.device or args.device else None
-    loaded = with_load_and_device(robot, load, device)
-    start = time.perf_counter()
-    result = retarget_markers(recording.markers, loaded, config, None if args.quiet else _say)
-    wall = time.perf_counter() - start
-    source = {
-        "input": str(args.input),
-        "trial": recording.name,
-        "person_load_kg": recording.load_kg,
-        "robot_load_kg": load,
-        "device": device is not None,
-        "frames_per_s": result.quality.frames / wall,
-    }
+    done = retarget_recording(
+        recording,
+        RobotConfig().load(False, 0.0),
+        config,
+        device=args.device,
+        input_name=str(args.input),
+        progress=None if args.quiet else _say,
+    )
     with run_directory(args.out, args.overwrite) as folder:
-        summary = write_retarget(folder, result, loaded, source)
+        summary = write_retarget(folder, done.result, done.robot, done.source)
     keys = ("frames", "marker_rms_m", "com_margin_min_m", "zmp_margin_min_m", "time_scale")
     print(json.dumps({k: summary[k] for k in keys}))
     print(f"verdict: {summary['verdict']}")

@@ -16,6 +16,7 @@ from exobench.experiments.lift_config import (
 from exobench.io.config_file import StrictConfig
 from exobench.motion.lift import LiftMotionConfig
 from exobench.motion.recorded_motion import RecordedMotionConfig
+from exobench.retarget.trial_retargeting import RetargetedTrialConfig
 from exobench.robot.robot_config import RobotConfig
 from exobench.sim.config import SimConfig
 
@@ -60,7 +61,8 @@ class EvaluationConfig(StrictConfig):
         replay_correction_cutoff_hz: Low-pass cutoff of those corrections [Hz].
         duration_s: Length of each step [s].
         motion: The built-in lift, or a recorded one (a retargeted trial's ``trajectory.csv``,
-            made into the lift–hold–lower sequence: `RecordedMotionConfig`).
+            made into the lift–hold–lower sequence: `RecordedMotionConfig`), or a session's trial
+            retargeted on first use and cached (`RetargetedTrialConfig`).
         robot: The robot.
         sim: The simulated world.
         render: Render the robot wearing the device.
@@ -76,7 +78,7 @@ class EvaluationConfig(StrictConfig):
     replay_corrections: int = Field(default=1, ge=0, le=10)
     replay_correction_cutoff_hz: float = Field(default=1.0, gt=0.0, le=20.0)
     duration_s: float = Field(default=20.0, gt=0, le=600)
-    motion: LiftMotionConfig | RecordedMotionConfig = LiftMotionConfig()
+    motion: LiftMotionConfig | RecordedMotionConfig | RetargetedTrialConfig = LiftMotionConfig()
     robot: RobotConfig = RobotConfig()
     sim: SimConfig = SimConfig()
     render: bool = True

@@ -15,6 +15,7 @@ from exobench.io.config_file import StrictConfig
 from exobench.motion.lift import LiftMotionConfig
 from exobench.motion.recorded_motion import RecordedMotionConfig
 from exobench.motion.vector_field import VectorFieldConfig
+from exobench.retarget.trial_retargeting import RetargetedTrialConfig
 from exobench.robot.robot_config import RobotConfig
 from exobench.sim.config import SimConfig
 
@@ -84,7 +85,8 @@ class LiftRunConfig(StrictConfig):
         duration_s: Simulated time [s].
         controller: ``vector-field`` (default) or ``torque-tracking``.
         motion: The built-in lift, or a recorded one (a retargeted trial's ``trajectory.csv``,
-            made into the lift–hold–lower sequence: `RecordedMotionConfig`).
+            made into the lift–hold–lower sequence: `RecordedMotionConfig`), or a session's trial
+            retargeted on first use and cached (`RetargetedTrialConfig`).
         reference: Model of ``f(x)``: ``inverse-dynamics`` rows or the thesis's ``pendulum``.
         observer: The assist-torque observer.
         load_kg_per_wrist: Mass at each wrist [kg] (known to the controller's model).
@@ -96,7 +98,7 @@ class LiftRunConfig(StrictConfig):
 
     duration_s: float = Field(default=20.0, gt=0, le=600)
     controller: ControllerConfig = VectorFieldControllerConfig()
-    motion: LiftMotionConfig | RecordedMotionConfig = LiftMotionConfig()
+    motion: LiftMotionConfig | RecordedMotionConfig | RetargetedTrialConfig = LiftMotionConfig()
     reference: Literal["inverse-dynamics", "pendulum"] = "inverse-dynamics"
     observer: ObserverConfig = ObserverConfig()
     load_kg_per_wrist: float = Field(default=2.0, ge=0, le=20)

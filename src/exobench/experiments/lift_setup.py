@@ -21,6 +21,7 @@ from exobench.motion.reference import (
 )
 from exobench.motion.trajectory import JointTrajectory
 from exobench.motion.vector_field import VectorField
+from exobench.retarget.trial_retargeting import RetargetedTrialConfig
 from exobench.robot.model import RobotModel
 
 
@@ -42,13 +43,16 @@ class LiftSetup:
             raise RobotModelError(f"{robot.description.name} names no waist pitch joint")
         self.joint = joint
         self.joint_index = robot.joint_index(joint)
-        if isinstance(config.motion, RecordedMotionConfig):
-            recorded = JointTrajectory.load(config.motion.trajectory)
-            trajectory = lift_hold_lower(robot, recorded, config.motion)
+        motion = config.motion
+        if isinstance(motion, RetargetedTrialConfig):
+            motion = motion.recorded(config.robot.load(False, 0.0))
+        if isinstance(motion, RecordedMotionConfig):
+            recorded = JointTrajectory.load(motion.trajectory)
+            trajectory = lift_hold_lower(robot, recorded, motion)
             start = recorded_start(robot, trajectory)
         else:
-            trajectory = lift_trajectory(robot, config.motion)
-            start = config.motion.bent.solve(robot)
+            trajectory = lift_trajectory(robot, motion)
+            start = motion.bent.solve(robot)
         if config.controller.type == "torque-tracking":
             trajectory = _phase(trajectory, "lift")
         self.trajectory = trajectory

@@ -53,6 +53,9 @@ class FeasibilityConfig(StrictConfig):
         foot_cost: Cost of the sole tasks (the posture task costs 1) [-].
         self_collision_min_m: Least distance kept between links that may touch [m].
         self_collision_pairs: How many of the closest pairs the barrier watches per step.
+        self_collision_watch_m: Pairs that stay farther apart than this all along the
+            identified motion are not watched by the barrier (the result is checked against
+            every pair all the same) [m].
     """
 
     com_margin_m: float = Field(default=0.05, ge=0.0, le=0.1)
@@ -63,6 +66,7 @@ class FeasibilityConfig(StrictConfig):
     foot_cost: float = Field(default=100.0, gt=0.0)
     self_collision_min_m: float = Field(default=0.01, ge=0.0, le=0.1)
     self_collision_pairs: int = Field(default=8, ge=1, le=64)
+    self_collision_watch_m: float = Field(default=0.15, gt=0.0)
 
 
 def smooth_joint_angles(q: FloatArray, rate_hz: float, cutoff_hz: float) -> FloatArray:
@@ -154,21 +158,26 @@ def make_feasible(
     standing = solve_standing_posture(robot).joint_positions
     start = configuration_with_foot_fixed(robot, standing, f"{anchor}_sole", soles[anchor])
     collisions = collisions or SelfCollisionModel(robot)
+    # Only the pairs that come near along the motion (every 5th frame, the start included):
+    # distances and their Jacobians of all 537 pairs at every QP were most of the time.
+    samples = np.vstack([start[None], wanted[::5], wanted[-1:]])
+    watched = collisions.pairs_near(samples, config.self_collision_watch_m)
     configuration = pink.Configuration(
         model,
         robot.create_data(),
         start,
-        collision_model=collisions.geometry,
-        collision_data=collisions.geometry.createData(),
+        collision_model=watched,
+        collision_data=watched.createData(),
     )
     # A gain of γ [1/s] lets a pair approach its minimum distance no faster than e^{−γt}, and
     # pushes a pair that starts too close apart at that rate: 50 /s recovers a third of the
     # way per 6.7 ms step (the person's arms may rest where the robot's hulls overlap).
     barrier = SelfCollisionBarrier(
-        n_collision_pairs=min(config.self_collision_pairs, collisions.pair_count),
+        n_collision_pairs=max(min(config.self_collision_pairs, len(watched.collisionPairs)), 1),
         gain=50.0,
         d_min=config.self_collision_min_m,
     )
+    guards = [barrier] if len(watched.collisionPairs) else []
     feet = []
     for side, target in soles.items():
         task = FrameTask(
@@ -189,7 +198,7 @@ def make_feasible(
         # reports what failed.
         hard = [lim for lim in limits if lim is not torque]
         attempts: list[tuple[list[Limit], list[Any]]] = [
-            (limits, [barrier]),
+            (limits, guards),
             (limits, []),
             (hard, []),
             ([lim for lim in hard if lim is not balance], []),

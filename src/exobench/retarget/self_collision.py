@@ -118,3 +118,24 @@ class SelfCollisionModel:
         return ClosestPair(
             float(distances[index]), (objects[pair.first].name, objects[pair.second].name)
         )
+
+    def pairs_near(self, configurations: FloatArray, within_m: float) -> pin.GeometryModel:
+        """The hulls with only the pairs that come within ``within_m`` along ``configurations``.
+
+        A solver that watches pairs at every step need not watch those that stay far apart
+        all along a motion close to ``configurations``; the full model still checks the result.
+
+        Args:
+            configurations: (samples x nq) configurations of the motion.
+            within_m: How near a pair must come to be kept [m].
+        """
+        near = np.zeros(self.pair_count, dtype=bool)
+        for q in configurations:
+            near |= self.distances(q) < within_m
+        geometry = self.geometry.copy()
+        pairs = list(self.geometry.collisionPairs)
+        geometry.removeAllCollisionPairs()
+        for keep, pair in zip(near, pairs, strict=True):
+            if keep:
+                geometry.addCollisionPair(pin.CollisionPair(pair.first, pair.second))
+        return geometry

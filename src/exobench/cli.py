@@ -255,6 +255,28 @@ def _cmd_human_analyze(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_chain(args: argparse.Namespace) -> int:
+    from exobench.evaluation.person_to_robot import PersonToRobotConfig, run_person_to_robot
+    from exobench.io.run_directory import check_new_run_directory
+
+    check_new_run_directory(args.out, args.overwrite)
+    config = PersonToRobotConfig(
+        trial=args.trial, target_pressure_MPa=args.pressure_MPa, duration_s=args.duration_s
+    )
+    summary = run_person_to_robot(
+        args.out,
+        args.session,
+        config,
+        overwrite=args.overwrite,
+        progress=None if args.quiet else _say,
+    )
+    print(json.dumps({k: summary[k] for k in ("human", "retarget", "robot")}))
+    print(f"verdict: {summary['verdict']}")
+    print(f"figure: {args.out / 'person_and_robot.png'}")
+    print(f"robot report: {args.out / 'robot' / 'report.html'}")
+    return 0
+
+
 def _cmd_retarget(args: argparse.Namespace) -> int:
 
     from exobench.io.run_directory import check_new_run_directory, run_directory
@@ -441,6 +463,25 @@ def build_parser() -> argparse.ArgumentParser:
     retarget.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
     retarget.add_argument("--quiet", action="store_true", help="no progress lines")
     retarget.set_defaults(handler=_cmd_retarget)
+
+    chain = commands.add_parser(
+        "chain",
+        help="the whole chain: a person's lift analysed, retargeted, evaluated on the robot",
+        description="A person's lifting trial with the device (the synthetic subject's unless "
+        "--session names a session), analysed on the human side (lumbar moment, own torque, "
+        "the device's share), retargeted to the robot with its load and the device, and "
+        "evaluated on the robot wearing the simulated device with the person's own share "
+        "given by the robot's waist. Writes person/, human/, retarget/, robot/ (an evaluation "
+        "run directory with its report), person_and_robot.png and summary.json.",
+    )
+    chain.add_argument("--session", type=Path, help="a session.yaml (default: synthetic)")
+    chain.add_argument("--trial", default="stoop_5kg_device", help="the trial (with the device)")
+    chain.add_argument("--pressure-MPa", type=float, default=0.5, help="the device's pressure")
+    chain.add_argument("--duration-s", type=float, default=16.0, help="length of each step [s]")
+    chain.add_argument("--out", type=Path, required=True, help="run directory to create")
+    chain.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
+    chain.add_argument("--quiet", action="store_true", help="no progress lines")
+    chain.set_defaults(handler=_cmd_chain)
 
     report = commands.add_parser("report", help="rebuild the HTML report of an evaluation")
     report.add_argument("folder", type=Path, help="the evaluation's run directory")

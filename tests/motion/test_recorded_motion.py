@@ -19,9 +19,7 @@ from exobench.robot.dynamics import frame_placement
 from exobench.robot.robot_config import wrist_loads
 
 
-@pytest.fixture(scope="module")
-def person_like(jvrc):
-    """The built-in lift's lowering then its lift: upright, bent, upright, like a trial."""
+def _person_like(jvrc):
     robot = jvrc.with_point_masses(wrist_loads(2.0))
     built_in = lift_trajectory(robot)
     (_, _, t_lift), _, (_, t_hold, _) = built_in.phases
@@ -31,6 +29,17 @@ def person_like(jvrc):
     positions = np.vstack([lower, lift[1:]])
     trial = JointTrajectory(np.arange(len(positions)) / 100.0, robot.joint_names, positions)
     return robot, trial, lift, lower
+
+
+def person_like_trial(jvrc):
+    """The built-in lift's lowering then its lift: upright, bent, upright, like a trial."""
+    return _person_like(jvrc)[1]
+
+
+@pytest.fixture(scope="module")
+def person_like(jvrc):
+    """The built-in lift's lowering then its lift: upright, bent, upright, like a trial."""
+    return _person_like(jvrc)
 
 
 def test_the_sequence_is_the_trials_lift_a_hold_and_its_lowering(person_like, tmp_path):

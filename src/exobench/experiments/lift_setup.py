@@ -8,12 +8,17 @@ from numpy.typing import NDArray
 from exobench.control.path_command import PathCommand
 from exobench.control.torque_tracking import TorqueTrackingController
 from exobench.control.vector_field import VectorFieldTracker
-from exobench.errors import RobotModelError
+from exobench.errors import ConfigError, RobotModelError
 from exobench.estimation.assist_observer import AssistTorqueObserver
 from exobench.experiments.lift_config import LiftRunConfig, VectorFieldControllerConfig
 from exobench.motion.lift import lift_trajectory
 from exobench.motion.path import JointPath
-from exobench.motion.recorded_motion import RecordedMotionConfig, lift_hold_lower, recorded_start
+from exobench.motion.recorded_motion import (
+    RecordedMotionConfig,
+    lift_hold_lower_frames,
+    own_share_along,
+    recorded_start,
+)
 from exobench.motion.reference import (
     inverse_dynamics_reference,
     joint_inertia_along_path,
@@ -46,10 +51,13 @@ class LiftSetup:
         motion = config.motion
         if isinstance(motion, RetargetedTrialConfig):
             motion = motion.recorded(config.robot.load(False, 0.0))
+        own_share: NDArray[np.float64] | None = None
         if isinstance(motion, RecordedMotionConfig):
             recorded = JointTrajectory.load(motion.trajectory)
-            trajectory = lift_hold_lower(robot, recorded, motion)
+            trajectory, frames = lift_hold_lower_frames(robot, recorded, motion)
             start = recorded_start(robot, trajectory)
+            if motion.own_share is not None:
+                own_share = own_share_along(recorded, frames, motion.own_share)
         else:
             trajectory = lift_trajectory(robot, motion)
             start = motion.bent.solve(robot)
@@ -82,6 +90,14 @@ class LiftSetup:
             on_path = self.path.joint_names.index(joint)
             joint_rad = self.path.position(grid)[:, on_path]
             device_share = 1.0 - config.controller.own_share
+            if own_share is not None:
+                if config.controller.own_share:
+                    raise ConfigError(
+                        "the person's own share is given twice (controller.own_share and "
+                        "motion.own_share)",
+                        hint="keep one of them",
+                    )
+                device_share = 1.0 - np.interp(grid, self.path.x_samples, own_share)
             self.field = VectorField(
                 grid, device_share * self.reference.values[:, 0], config.controller.field, joint_rad
             )

@@ -26,6 +26,7 @@ from pydantic import Field
 
 from exobench.errors import ExobenchError
 from exobench.io.config_file import StrictConfig
+from exobench.io.timeseries import read_timeseries_csv
 from exobench.motion.trajectory import JointTrajectory
 from exobench.robot.dynamics import center_of_mass, frame_placement
 from exobench.robot.floating_base import configuration_with_foot_fixed
@@ -46,11 +47,16 @@ class RecordedMotionConfig(StrictConfig):
         trajectory: The joint trajectory file (``time_s`` and ``jointAngles_<joint>_rad``).
         hold_duration_s: Duration of the hold at the top [s].
         min_depth_m: How far the chest must go down for the trial to count as a lift [m].
+        own_share: A CSV (``time_s`` on the trajectory's time base, ``own_share``) of the
+            person's own share of the torque the assisted joint needs along the trial
+            (`exobench chain` writes it from the human analysis); the vector field's curve is
+            then the rest, what the device must give (see `VectorFieldControllerConfig`).
     """
 
     trajectory: Path
     hold_duration_s: float = Field(default=4.0, gt=0, le=60)
     min_depth_m: float = Field(default=0.1, gt=0)
+    own_share: Path | None = None
 
 
 MOVING_SHARE = 0.05
@@ -92,6 +98,21 @@ def lift_hold_lower(
     Raises:
         RecordedMotionError: If the chest never goes down by ``min_depth_m``.
     """
+    return lift_hold_lower_frames(robot, trajectory, config)[0]
+
+
+def lift_hold_lower_frames(
+    robot: RobotModel, trajectory: JointTrajectory, config: RecordedMotionConfig
+) -> tuple[JointTrajectory, FloatArray]:
+    """`lift_hold_lower`, and for each of its samples the recording's sample it comes from.
+
+    Returns:
+        The sequence, and its samples' (fractional) indices into ``trajectory`` (NaN in the
+        hold, which blends the lift's last posture into the trial's first).
+
+    Raises:
+        RecordedMotionError: If the chest never goes down by ``min_depth_m``.
+    """
     heights = trunk_heights(robot, trajectory)
     bottom = int(np.argmin(heights))
     depth = float(min(heights[0], heights[-1]) - heights[bottom])
@@ -104,12 +125,14 @@ def lift_hold_lower(
     joints = trajectory.columns(robot.joint_names)
     times = trajectory.times_s
     rate = 1.0 / float(np.median(np.diff(times)))
-    lift = uniform_speed(joints[bottom:])
-    lower = uniform_speed(joints[: bottom + 1])
+    lift_frames = bottom + moving_part_frames(joints[bottom:])
+    lower_frames = moving_part_frames(joints[: bottom + 1])
+    lift, lower = at_frames(joints, lift_frames), at_frames(joints, lower_frames)
     n_hold = max(round(config.hold_duration_s * rate), 2)
     blend = 0.5 - 0.5 * np.cos(np.pi * np.linspace(0.0, 1.0, n_hold))[:, None]
     hold = (1.0 - blend) * lift[-1] + blend * lower[0]
     positions = np.vstack([lift, hold[1:], lower[1:]])
+    frames = np.concatenate([lift_frames, np.full(n_hold - 1, np.nan), lower_frames[1:]])
     new_times = np.arange(positions.shape[0]) / rate
     t_lift = (lift.shape[0] - 1) / rate
     t_hold = t_lift + (n_hold - 1) / rate
@@ -118,7 +141,66 @@ def lift_hold_lower(
         ("hold", t_lift, t_hold),
         ("lower", t_hold, float(new_times[-1])),
     )
-    return JointTrajectory(new_times, robot.joint_names, positions, phases)
+    return JointTrajectory(new_times, robot.joint_names, positions, phases), frames
+
+
+def own_share_along(trajectory: JointTrajectory, frames: FloatArray, own_share: Path) -> FloatArray:
+    """The person's own share at each sample of a sequence (`lift_hold_lower_frames`).
+
+    The hold, which no recording sample gives, goes linearly from the lift's last value to the
+    lowering's first.
+
+    Raises:
+        RecordedMotionError: If the file is not a ``time_s, own_share`` table.
+    """
+    try:
+        columns, values = read_timeseries_csv(own_share)
+    except (OSError, ValueError) as error:
+        raise RecordedMotionError(
+            f"cannot read the own-share table {own_share}: {error}",
+            hint="give a CSV with the columns time_s and own_share",
+        ) from error
+    if "time_s" not in columns or "own_share" not in columns:
+        raise RecordedMotionError(
+            f"{own_share} has no time_s and own_share columns",
+            hint="write it with exobench chain, or as a CSV with those two columns",
+        )
+    t, share_in = values[:, columns.index("time_s")], values[:, columns.index("own_share")]
+    index = np.arange(trajectory.times_s.size, dtype=float)
+    times = np.interp(frames, index, trajectory.times_s)
+    share = np.interp(times, t, np.clip(share_in, 0.0, 1.0))
+    known = np.isfinite(frames)
+    positions = np.arange(share.size)
+    filled: FloatArray = np.interp(positions, positions[known], share[known])
+    return filled
+
+
+def moving_part_frames(samples: FloatArray) -> FloatArray:
+    """Where `uniform_speed` samples a part of a motion: fractional indices into ``samples``.
+
+    The part is cut to where it moves (joint-space speed above `MOVING_SHARE` of its peak) and
+    sampled as many times as it has samples, evenly in joint-space arc length.
+    """
+    steps = np.linalg.norm(np.diff(samples, axis=0), axis=1)
+    if steps.size == 0 or steps.max() <= 0.0:
+        return np.arange(samples.shape[0], dtype=float)
+    moving = np.flatnonzero(steps > MOVING_SHARE * steps.max())
+    first, last = int(moving[0]), int(moving[-1]) + 1
+    arc = np.concatenate([[0.0], np.cumsum(steps[first:last])])
+    even = np.linspace(0.0, arc[-1], last - first + 1)
+    # Arc length is increasing but may stall on a sample that does not move; keep the first.
+    keep = np.concatenate([[True], np.diff(arc) > 0])
+    index = np.arange(first, last + 1, dtype=float)
+    frames: FloatArray = np.interp(even, arc[keep], index[keep])
+    return frames
+
+
+def at_frames(samples: FloatArray, frames: FloatArray) -> FloatArray:
+    """``samples`` linearly interpolated at fractional indices ``frames``."""
+    index = np.arange(samples.shape[0], dtype=float)
+    return np.column_stack(
+        [np.interp(frames, index, samples[:, j]) for j in range(samples.shape[1])]
+    )
 
 
 def uniform_speed(samples: FloatArray) -> FloatArray:
@@ -130,19 +212,7 @@ def uniform_speed(samples: FloatArray) -> FloatArray:
     Returns:
         The moving part, as many samples as it had, evenly spaced in joint-space arc length [rad].
     """
-    steps = np.linalg.norm(np.diff(samples, axis=0), axis=1)
-    if steps.size == 0 or steps.max() <= 0.0:
-        return samples
-    moving = np.flatnonzero(steps > MOVING_SHARE * steps.max())
-    first, last = int(moving[0]), int(moving[-1]) + 1
-    part = samples[first : last + 1]
-    arc = np.concatenate([[0.0], np.cumsum(steps[first:last])])
-    even = np.linspace(0.0, arc[-1], part.shape[0])
-    # Arc length is increasing but may stall on a sample that does not move; keep the first.
-    keep = np.concatenate([[True], np.diff(arc) > 0])
-    return np.column_stack(
-        [np.interp(even, arc[keep], part[keep, j]) for j in range(part.shape[1])]
-    )
+    return at_frames(samples, moving_part_frames(samples))
 
 
 def recorded_start(robot: RobotModel, sequence: JointTrajectory) -> StandingPosture:

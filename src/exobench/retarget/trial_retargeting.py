@@ -97,6 +97,8 @@ class RetargetedTrialConfig(StrictConfig):
         retarget: How it is retargeted.
         hold_duration_s: Duration of the hold at the top [s] (`RecordedMotionConfig`).
         min_depth_m: How far the chest must go down for the trial to count as a lift [m].
+        own_share: The person's own share along the trial, on the retargeted time
+            (`RecordedMotionConfig`).
     """
 
     session: Path
@@ -104,6 +106,7 @@ class RetargetedTrialConfig(StrictConfig):
     retarget: RetargetConfig = RetargetConfig()
     hold_duration_s: float = Field(default=4.0, gt=0, le=60)
     min_depth_m: float = Field(default=0.1, gt=0)
+    own_share: Path | None = None
 
     def recorded(
         self, robot: RobotModel, progress: Callable[[str], None] | None = None
@@ -115,7 +118,10 @@ class RetargetedTrialConfig(StrictConfig):
         """
         path = retargeted_trial(self.session, self.trial, robot, self.retarget, progress)
         return RecordedMotionConfig(
-            trajectory=path, hold_duration_s=self.hold_duration_s, min_depth_m=self.min_depth_m
+            trajectory=path,
+            hold_duration_s=self.hold_duration_s,
+            min_depth_m=self.min_depth_m,
+            own_share=self.own_share,
         )
 
 

@@ -300,7 +300,9 @@ def _cmd_retarget(args: argparse.Namespace) -> int:
         )
     if args.load_kg is not None:
         recording = replace(recording, load_kg=args.load_kg)
-    config = RetargetConfig(marker_map=args.markers, frame_step=args.frame_step)
+    config = RetargetConfig(
+        marker_map=args.markers, frame_step=args.frame_step, up_axis=args.up_axis
+    )
     check_new_run_directory(args.out, args.overwrite)
     done = retarget_recording(
         recording,
@@ -459,6 +461,12 @@ def build_parser() -> argparse.ArgumentParser:
     retarget.add_argument("--person-mass-kg", type=float, help="the person's mass [kg]")
     retarget.add_argument("--device", action="store_true", help="the robot wears the device")
     retarget.add_argument("--frame-step", type=int, default=1, help="use every n-th frame")
+    retarget.add_argument(
+        "--up-axis",
+        default="z",
+        choices=["x", "y", "z", "-x", "-y", "-z"],
+        help="the recording's vertical axis (y for OpenSim-style TRC files)",
+    )
     retarget.add_argument("--out", type=Path, required=True, help="run directory to create")
     retarget.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
     retarget.add_argument("--quiet", action="store_true", help="no progress lines")

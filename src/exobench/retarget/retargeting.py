@@ -34,6 +34,7 @@ from exobench.retarget.morphed_model import marker_sites
 from exobench.retarget.motion_quality import MotionQuality, assess_motion, at_pace
 from exobench.retarget.segments import JVRC1_SEGMENTS
 from exobench.retarget.self_collision import SelfCollisionModel
+from exobench.retarget.up_axis import UpAxis, check_upright, to_z_up
 from exobench.robot.model import RobotModel
 
 FloatArray = NDArray[np.float64]
@@ -47,6 +48,7 @@ class RetargetConfig(StrictConfig):
 
     Attributes:
         marker_map: A YAML marker map (null: the built-in Plug-in-Gait-like set).
+        up_axis: The recording's vertical axis (``z``; ``y`` for OpenSim-style TRC files).
         frame_step: Use every n-th frame of the recording.
         feasibility: The feasibility stage.
         com_margin_min_m: Least CoM margin the verdict accepts [m].
@@ -61,6 +63,7 @@ class RetargetConfig(StrictConfig):
     """
 
     marker_map: Path | None = None
+    up_axis: UpAxis = "z"
     frame_step: int = Field(default=1, ge=1, le=20)
     feasibility: FeasibilityConfig = FeasibilityConfig()
     com_margin_min_m: float = Field(default=0.01, ge=0.0)
@@ -245,7 +248,7 @@ def retarget_markers(
     """Put a marker recording on the robot.
 
     Args:
-        markers: The recording (laboratory frame z up, as exobench's readers give it).
+        markers: The recording (its vertical axis is ``config.up_axis``).
         robot: The robot model, the load and the device as point masses.
         config: The retargeting.
         progress: Called with a line of text at each stage.
@@ -268,7 +271,13 @@ def retarget_markers(
     model = robot.pinocchio
     sites = marker_sites(model, landmarks, JVRC1_SEGMENTS)
     order = [markers.names.index(site.name) for site in sites]
-    positions = markers.positions_m[:: config.frame_step][:, order]
+    positions = to_z_up(markers.positions_m[:: config.frame_step][:, order], config.up_axis)
+    trunk_link = robot.description.frames.get("trunk", "")
+    check_upright(
+        positions,
+        [_on_a_leg(model, site.link, robot) for site in sites],
+        [site.link == trunk_link for site in sites],
+    )
     rate = markers.rate_hz / config.frame_step
     if positions.shape[0] < 4:
         raise RetargetError(f"the recording has {positions.shape[0]} frames; at least 4 are needed")

@@ -60,3 +60,14 @@ def test_the_share_cannot_be_given_twice(jvrc, tmp_path):
     )
     with pytest.raises(ConfigError, match="given twice"):
         LiftSetup(jvrc, config)
+    # With the share on the motion alone, the field's curve is the device's part of f(x).
+    alone = config.model_copy(update={"controller": type(config.controller)()})
+    setup = LiftSetup(jvrc, alone)
+    assert setup.field is not None
+    np.testing.assert_allclose(setup.field.curve_Nm, 0.5 * setup.reference.values[:, 0])
+    # The torque tracker has no use for it: refused, not ignored.
+    tracked = LiftRunConfig.model_validate(
+        config.model_dump(mode="json") | {"controller": {"type": "torque-tracking"}}
+    )
+    with pytest.raises(ConfigError, match="vector-field tracker"):
+        LiftSetup(jvrc, tracked)

@@ -108,6 +108,16 @@ def interaction_plane(path: Path, tables: ConditionTables, title: str) -> None:
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6.5, 4.2))
     ax.plot(tables.reference[:, 0], tables.reference[:, 1], lw=2, label="f_trg(x) (no device)")
+    if tables.reference.shape[1] > 2 and not np.allclose(
+        tables.reference[:, 2], tables.reference[:, 1]
+    ):
+        ax.plot(
+            tables.reference[:, 0],
+            tables.reference[:, 2],
+            "--",
+            lw=1.5,
+            label="the device's part (the person's own share taken off)",
+        )
     ax.plot(tables.controller[:, 1], tables.controller[:, 3], lw=1, label="state (x, τ̂_ast)")
     ax.set_xlabel("path parameter x [-]")
     ax.set_ylabel("waist torque [N·m]")

@@ -40,7 +40,8 @@ def run_condition(
 
     Files: ``with_device.csv`` and ``without_device.csv`` (sensors, every control period),
     ``assist.csv`` (step 3), ``device_truth.csv`` (the device's generalized force in step 1 at
-    the same times), ``controller.csv``, ``reference.csv`` (``f_trg(x)``), ``strip.png``.
+    the same times), ``controller.csv``, ``reference.csv`` (``f_trg(x)``, and the device's part
+    of it: the field's curve), ``strip.png``.
 
     Args:
         config: The evaluation.
@@ -140,10 +141,13 @@ def _write_tables(
     write_timeseries_csv(folder / "assist.csv", ["time_s", *joint_columns], assist)
     write_timeseries_csv(folder / "controller.csv", CONTROLLER_COLUMNS, step1.controller_log)
     reference = setup.reference
+    # The field's curve is what the device must give: f_trg itself for a relaxed person, less
+    # the person's own share otherwise.
+    device_part = setup.field.curve_Nm if setup.field is not None else reference.values[:, 0]
     write_timeseries_csv(
         folder / "reference.csv",
-        ["x", f"reference_{setup.joint}_Nm"],
-        np.column_stack([reference.x_grid, reference.values[:, 0]]),
+        ["x", f"reference_{setup.joint}_Nm", f"device_part_{setup.joint}_Nm"],
+        np.column_stack([reference.x_grid, reference.values[:, 0], device_part]),
     )
     # Without a device the log has no rows, and the force is zero.
     truth = step1.run

@@ -81,6 +81,14 @@ def plot_interaction_plane(path: Path, setup: LiftSetup, controller_log: np.ndar
                 u[a, b], v[a, b] = vector.x_rate, vector.eta_rate * field.span
         ax.quiver(xs, taus, u, v, color="0.6", angles="xy", width=0.003)
     ax.plot(reference.x_grid, reference.values[:, 0], lw=2, label="f_trg(x) (no device)")
+    if field is not None and not np.allclose(field.curve_Nm, reference.values[:, 0]):
+        ax.plot(
+            field.x,
+            field.curve_Nm,
+            "--",
+            lw=1.5,
+            label="the device's part (the person's own share taken off)",
+        )
     ax.plot(controller_log[:, 1], controller_log[:, 3], lw=1.2, label="state (x, τ̂_ast)")
     ax.set_xlabel("path parameter x [-]")
     ax.set_ylabel(f"{setup.joint} torque [N·m] (+ = bending forward)")

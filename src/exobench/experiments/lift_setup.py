@@ -62,6 +62,11 @@ class LiftSetup:
             trajectory = lift_trajectory(robot, motion)
             start = motion.bent.solve(robot)
         if config.controller.type == "torque-tracking":
+            if own_share is not None:
+                raise ConfigError(
+                    "motion.own_share is for the vector-field tracker",
+                    hint="use controller: {type: vector-field}, or drop motion.own_share",
+                )
             trajectory = _phase(trajectory, "lift")
         self.trajectory = trajectory
         self.path = JointPath(trajectory)

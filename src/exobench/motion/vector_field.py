@@ -132,6 +132,12 @@ class VectorField:
         self._tangent = self.tangent.tolist()
         self._query = np.zeros((1, 2))
 
+    @property
+    def curve_Nm(self) -> FloatArray:
+        """The curve's torques ``f_trg`` at its points [N·m]."""
+        curve: FloatArray = self.torque_lo + self.eta * self.span
+        return curve
+
     def normalize(self, torque_Nm: float) -> float:
         """``η`` of a torque [-]."""
         return (torque_Nm - self.torque_lo) / self.span

@@ -8,7 +8,9 @@ replay commands step 1's angles plus the servo's own offset under the torque it 
     u_j[k] = θ₁[k + 1] + τ_ff,j[k + 1] / kp,
 
 one control period ahead (a command given at period ``k`` is reached at period ``k + 1``). The
-first replay feeds step 1's measured torques forward, ``τ_ff,1 = τ₁``; each correction adds what
+first replay feeds step 1's measured torques forward, ``τ_ff,1 = τ₁`` (low-passed at 20 Hz, so
+that step 1's sensor noise is not fed into step 2: with it, 1 N·m of torque noise spread the
+assist by twice the √2 σ of two independent samples); each correction adds what
 the last replay needed beyond them, low-passed, ``τ_ff,j+1 = τ₁ + LP(τ_j − τ₁)``: the difference is
 the device's smooth assist plus the servo's ringing, and fed back unfiltered the ringing grows
 from replay to replay. Measured on the demo's 4 kg condition (`exobench evaluate`, this machine):
@@ -67,6 +69,8 @@ def replay_measured_angles(
     label: str,
     show_progress: bool = True,
     cutoff_hz: float = 1.0,
+    noise_stream: tuple[int, ...] = (2,),
+    feedforward_cutoff_hz: float = 20.0,
 ) -> ReplayResult:
     """Replay step 1's measured angles on the device-less robot until it reaches them.
 
@@ -79,6 +83,9 @@ def replay_measured_angles(
         label: Progress label.
         show_progress: Show progress bars.
         cutoff_hz: Low-pass cutoff of the corrections [Hz].
+        feedforward_cutoff_hz: Low-pass cutoff of step 1's torques fed forward [Hz].
+        noise_stream: Sensor-noise stream key of step 2; replay ``j`` runs on ``(*key, j)``, so
+            no two replays, and no replay and step 1, share a noise sample.
 
     Returns:
         The last replay and its error.
@@ -103,17 +110,26 @@ def replay_measured_angles(
         # The start settles on the first command, so that the servos hold the robot where step 1
         # started (the settling sags it by the torque, as the command anticipates).
         start = configuration_with_foot_fixed(robot, command[0], "right_sole", sole)
-        world = replace(scenario.without_devices(playback), plan=FixedPlan(start, playback))
+        world = replace(
+            scenario.without_devices(playback),
+            plan=FixedPlan(start, playback),
+            noise_stream=(*noise_stream, number),
+        )
         tag = f"{label} {number}/{total}" if total > 1 else label
         result = run_scenario(world, steps=times.size - 1, label=tag, show_progress=show_progress)
         return result, result.series
 
-    first = measured[:, torques]
-    result, series = replay(first, 1)
     rate_hz = 1.0 / float(times[1] - times[0])
+    # Step 1's torques as measured carry its sensor noise; fed forward as they are, the servos
+    # would reproduce it as torque in step 2, and the steps' noise would no longer be
+    # independent. Low-passed above what the motion contains, they carry the motion only.
+    b, a = butter(2, min(feedforward_cutoff_hz / (0.5 * rate_hz), 0.99))
+    pad = min(9, times.size - 1)  # filtfilt's default, or what a very short run allows
+    first = filtfilt(b, a, measured[:, torques], axis=0, padlen=pad)
+    result, series = replay(first, 1)
     b, a = butter(2, cutoff_hz / (0.5 * rate_hz))
     for number in range(2, total + 1):
-        needed = filtfilt(b, a, series[:, torques] - first, axis=0)
+        needed = filtfilt(b, a, series[:, torques] - first, axis=0, padlen=pad)
         result, series = replay(first + needed, number)
     error = np.abs(target - series[:, angles]).max(axis=0)
     return ReplayResult(result, error, total)

@@ -54,7 +54,10 @@ def run_condition(
     """
     folder.mkdir(parents=True, exist_ok=True)
     run = config.run_config(condition)
-    scenario = lift_scenario(run)
+    # Each run is a separate experiment with its own sensor noise (spawned from the one seed):
+    # step 1 is (condition, 1), step 2's replays (condition, 2, replay).
+    index = [c.name for c in config.conditions].index(condition.name)
+    scenario = replace(lift_scenario(run), noise_stream=(index, 1))
     robot, setup = scenario.robot, scenario.plan
     step1 = _step1(scenario, config, f"{condition.name} step 1/2 (with device)", show_progress)
     with_device = step1.run.series
@@ -69,6 +72,7 @@ def run_condition(
         f"{condition.name} step 2/2 (replay)",
         show_progress,
         config.replay_correction_cutoff_hz,
+        noise_stream=(index, 2),
     )
     step2 = replayed.run
     errors_deg = np.degrees(replayed.max_error_rad)

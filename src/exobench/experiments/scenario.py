@@ -109,6 +109,8 @@ class Scenario(Generic[PlanT]):
         plan: Start configuration and controller.
         duration_s: Simulated time [s].
         devices: The devices the robot wears (unknown to the controller).
+        noise_stream: The run's sensor-noise stream (`SensorNoise`): runs that are separate
+            experiments (an evaluation's steps, its replays) get separate streams.
     """
 
     robot: RobotModel
@@ -116,6 +118,7 @@ class Scenario(Generic[PlanT]):
     plan: PlanT
     duration_s: float
     devices: tuple[SimulatedDevice, ...] = field(default=())
+    noise_stream: tuple[int, ...] = ()
 
     @classmethod
     def assemble(
@@ -171,7 +174,9 @@ class Scenario(Generic[PlanT]):
     def with_controller(self, controller: Controller) -> Scenario[FixedPlan]:
         """The same scenario, devices included, run by another controller."""
         plan = FixedPlan(self.plan.initial_q, controller)
-        return Scenario(self.robot, self.sim, plan, self.duration_s, self.devices)
+        return Scenario(
+            self.robot, self.sim, plan, self.duration_s, self.devices, self.noise_stream
+        )
 
     def without_devices(self, controller: Controller) -> Scenario[FixedPlan]:
         """The same robot, world, start and duration with no device and another controller."""
@@ -180,7 +185,7 @@ class Scenario(Generic[PlanT]):
     def build_plant(self) -> MujocoPlant:
         """The simulated world at the start configuration (scene compiled, devices bound)."""
         scene = build_scene(self.robot, self.sim, self.devices)
-        return MujocoPlant(scene, self.plan.initial_q)
+        return MujocoPlant(scene, self.plan.initial_q, noise_stream=self.noise_stream)
 
 
 @dataclass(frozen=True)

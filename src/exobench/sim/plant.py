@@ -43,13 +43,20 @@ class MujocoPlant:
         scene: The compiled scene.
         initial_q: Initial configuration in Pinocchio's convention (see `RobotModel`).
         record_truth: Whether to log ground truth.
+        noise_stream: The run's sensor-noise stream (`SensorNoise`).
     """
 
-    def __init__(self, scene: Scene, initial_q: FloatArray, record_truth: bool = True) -> None:
+    def __init__(
+        self,
+        scene: Scene,
+        initial_q: FloatArray,
+        record_truth: bool = True,
+        noise_stream: tuple[int, ...] = (),
+    ) -> None:
         self.scene = scene
         self.model = scene.model
         self.data = mujoco.MjData(self.model)
-        self.noise = SensorNoise(scene.config.noise)
+        self.noise = SensorNoise(scene.config.noise, noise_stream)
         self.truth = self._new_truth_log()
         self.device_truth = self._new_device_log()
         self.record_truth = record_truth

@@ -1,4 +1,11 @@
-"""Seeded additive Gaussian noise on sensor readings."""
+"""Seeded additive Gaussian noise on sensor readings, one independent stream per run.
+
+Every run of an evaluation is a separate experiment with its own sensor noise: step 1 and step
+2 must not share a noise sample, or the noise cancels in the subtraction and flatters the
+result. A run's stream is spawned from the one seed by a key (NumPy's `SeedSequence`, e.g.
+``(condition, step, replay)``), so reruns of a config stay identical while no two runs of it
+see the same noise.
+"""
 
 from __future__ import annotations
 
@@ -11,19 +18,26 @@ from exobench.sim.config import NoiseConfig
 
 
 class SensorNoise:
-    """Adds white Gaussian noise to each channel; the same seed gives the same noise.
+    """Adds white Gaussian noise to each channel; the same seed and stream, the same noise.
 
     Args:
         config: Standard deviation per channel and the seed.
+        stream: The run's key among the streams spawned from the seed (``()``: the seed's own).
     """
 
-    def __init__(self, config: NoiseConfig) -> None:
+    def __init__(self, config: NoiseConfig, stream: tuple[int, ...] = ()) -> None:
         self.config = config
-        self.rng = np.random.default_rng(config.seed)
+        self.stream = stream
+        self.rng = self._generator()
+
+    def _generator(self) -> np.random.Generator:
+        return np.random.default_rng(
+            np.random.SeedSequence(self.config.seed, spawn_key=self.stream)
+        )
 
     def reset(self) -> None:
-        """Restart the noise sequence from the seed."""
-        self.rng = np.random.default_rng(self.config.seed)
+        """Restart the run's noise sequence."""
+        self.rng = self._generator()
 
     def _noisy(self, value: np.ndarray, std: float) -> np.ndarray:
         if std == 0.0:

@@ -26,10 +26,11 @@ def sagged_start(robot: RobotModel, q: FloatArray, kp: FloatArray) -> FloatArray
     Each joint at ``θ − τ/kp``, ``τ`` the torques that hold the posture on both soles
     (`standing_joint_torques`); the base moved so that the right sole stays where it is.
     """
+    anchor = robot.soles["right"].frame
     torques = standing_joint_torques(robot, q)
-    sole = frame_placement(robot, robot.create_data(), q, "right_sole")
+    sole = frame_placement(robot, robot.create_data(), q, anchor)
     sagged = robot.joint_positions(q) - torques / kp
-    return configuration_with_foot_fixed(robot, sagged, "right_sole", sole)
+    return configuration_with_foot_fixed(robot, sagged, anchor, sole)
 
 
 class MujocoPlant:
@@ -126,7 +127,14 @@ class MujocoPlant:
         joints = robot.joint_positions(q)
         settle_s = self.scene.config.settle_s
         start = q
-        if settle_s > 0 and self.scene.free_joint:
+        # Standing on two soles, the start is sagged where the servos hold it; a robot without
+        # them (or on a stand) settles from the posture itself.
+        if (
+            settle_s > 0
+            and self.scene.free_joint
+            and len(robot.soles) == 2
+            and "right" in robot.soles
+        ):
             start = sagged_start(robot, q, self.scene.kp)
         if self.scene.free_joint:
             self.data.qpos[0:3] = start[0:3]

@@ -153,25 +153,33 @@ class MujocoPlant:
         self.truth = self._new_truth_log()
         self.device_truth = self._new_device_log()
 
+    def _physics_step(self, fraction: float) -> None:
+        """One physics step, the servos at ``fraction`` of the control period.
+
+        The devices' forces act on the state the step starts from (``mj_step1``, then
+        ``mj_step2``).
+        """
+        model, data, devices = self.model, self.data, self.scene.devices
+        self.servo.apply(data, fraction)
+        if devices:
+            mujoco.mj_step1(model, data)
+            data.qfrc_applied[:] = 0.0
+            for device in devices:
+                device.step(data, model.opt.timestep)
+            mujoco.mj_step2(model, data)
+        else:
+            mujoco.mj_step(model, data)
+
     def _settle(self, duration_s: float) -> None:
         """Step the world for ``duration_s``, the servos holding their targets, unlogged.
 
         It ends at ``t = 0``: the devices see negative times, so no switch event fires.
         """
-        model, data, devices = self.model, self.data, self.scene.devices
-        dt = model.opt.timestep
-        steps = max(round(duration_s / dt), 1)
-        data.time = -steps * dt
+        model, data = self.model, self.data
+        steps = max(round(duration_s / model.opt.timestep), 1)
+        data.time = -steps * model.opt.timestep
         for _ in range(steps):
-            self.servo.apply(data, 1.0)
-            if devices:
-                mujoco.mj_step1(model, data)
-                data.qfrc_applied[:] = 0.0
-                for device in devices:
-                    device.step(data, dt)
-                mujoco.mj_step2(model, data)
-            else:
-                mujoco.mj_step(model, data)
+            self._physics_step(1.0)
         data.time = 0.0
         mujoco.mj_forward(model, data)
         if not np.all(np.isfinite(data.qpos)):
@@ -219,18 +227,10 @@ class MujocoPlant:
         model, data, devices = self.model, self.data, self.scene.devices
         dt = model.opt.timestep
         for substep in range(self._substeps):
-            self.servo.apply(data, (substep + 1) / self._substeps)
             # A step evaluates everything (contacts, CoM, sensors, device forces) at the state it
             # starts from, so a truth row is that starting state and the forces acting during it.
             base = data.qpos[:7].copy() if self.scene.free_joint else None
-            if devices:
-                mujoco.mj_step1(model, data)
-                data.qfrc_applied[:] = 0.0
-                for device in devices:
-                    device.step(data, dt)
-                mujoco.mj_step2(model, data)
-            else:
-                mujoco.mj_step(model, data)
+            self._physics_step((substep + 1) / self._substeps)
             if self.record_truth:
                 self.truth.record(data, data.time - dt, base)
                 if devices:

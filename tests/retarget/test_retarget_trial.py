@@ -8,19 +8,14 @@ import pytest
 from exobench.cli import main
 from exobench.devices.config import LumbarFrameConfig
 from exobench.devices.lumbar_frame import LumbarFrameMechanism
-from exobench.human.synthetic import SyntheticSubjectConfig, write_synthetic_session
 from exobench.retarget.recording import session_recording
 from exobench.retarget.retargeting import RetargetConfig, retarget_markers
 from exobench.retarget.robot_loads import WornDeviceMass, robot_load_kg, with_load_and_device
 
 
 @pytest.fixture(scope="module")
-def session(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("person")
-    write_synthetic_session(
-        folder, SyntheticSubjectConfig(loads_kg=(10.0,), styles=("stoop",), repetitions=1)
-    )
-    return folder / "session.yaml"
+def session(stoop_10kg_session):
+    return stoop_10kg_session
 
 
 @pytest.fixture(scope="module")

@@ -6,19 +6,14 @@ import pytest
 
 from exobench.errors import RetargetError
 from exobench.experiments.lift_config import LiftRunConfig
-from exobench.human.synthetic import SyntheticSubjectConfig, write_synthetic_session
 from exobench.retarget import trial_retargeting
 from exobench.retarget.retargeting import RetargetConfig
 from exobench.retarget.trial_retargeting import RetargetedTrialConfig, retargeted_trial
 
 
 @pytest.fixture(scope="module")
-def session(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("person")
-    write_synthetic_session(
-        folder, SyntheticSubjectConfig(loads_kg=(5.0,), styles=("stoop",), repetitions=1)
-    )
-    return folder / "session.yaml"
+def session(stoop_5kg_session):
+    return stoop_5kg_session
 
 
 def test_a_trial_is_retargeted_once_then_read_from_the_cache(session, jvrc, tmp_path, monkeypatch):

@@ -5,7 +5,6 @@ import pytest
 
 from exobench.errors import RetargetError
 from exobench.human.recordings import read_markers
-from exobench.human.synthetic import SyntheticSubjectConfig, write_synthetic_session
 from exobench.io.marker_data import MarkerData
 from exobench.retarget.retargeting import RetargetConfig, retarget_markers
 from exobench.retarget.up_axis import _TO_Z_UP, to_z_up
@@ -23,12 +22,8 @@ def test_each_axis_is_turned_to_z_by_a_rotation(up):
 
 
 @pytest.fixture(scope="module")
-def stoop(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("person")
-    write_synthetic_session(
-        folder, SyntheticSubjectConfig(loads_kg=(5.0,), styles=("stoop",), repetitions=1)
-    )
-    return read_markers(folder / "stoop_5kg_nodevice_markers.trc")
+def stoop(stoop_5kg_session):
+    return read_markers(stoop_5kg_session.parent / "stoop_5kg_nodevice_markers.trc")
 
 
 def test_a_y_up_recording_retargets_as_its_z_up_original(stoop, jvrc):

@@ -34,6 +34,7 @@ from exobench.retarget.morphed_model import marker_sites
 from exobench.retarget.motion_quality import MotionQuality, assess_motion, at_pace
 from exobench.retarget.segments import JVRC1_SEGMENTS
 from exobench.retarget.self_collision import SelfCollisionModel
+from exobench.retarget.static_torque_limit import contact_free_joints
 from exobench.retarget.up_axis import UpAxis, check_upright, to_z_up
 from exobench.robot.model import RobotModel
 
@@ -157,11 +158,15 @@ def moving_feet(
     return moved
 
 
-def _on_a_leg(model: pin.Model, link: str, robot: RobotModel) -> bool:
-    """Whether a link is on the chain from the pelvis to a sole (the pelvis excluded)."""
-    joint = model.frames[model.getFrameId(link)].parentJoint
-    sole_joints = [model.frames[robot.frame_id(s.frame)].parentJoint for s in robot.soles.values()]
-    return joint > 1 and any(joint in model.supports[j] for j in sole_joints)
+def _on_legs(robot: RobotModel, links: list[str]) -> list[bool]:
+    """Whether each link is on a leg.
+
+    On a leg: its joint is actuated and has a sole below it (`contact_free_joints` leaves it out).
+    """
+    model = robot.pinocchio
+    free = set(contact_free_joints(robot))
+    joints = [model.names[model.frames[model.getFrameId(link)].parentJoint] for link in links]
+    return [j in robot.joint_names and j not in free for j in joints]
 
 
 def _problems(
@@ -273,11 +278,8 @@ def retarget_markers(
     order = [markers.names.index(site.name) for site in sites]
     positions = to_z_up(markers.positions_m[:: config.frame_step][:, order], config.up_axis)
     trunk_link = robot.description.frames.get("trunk", "")
-    check_upright(
-        positions,
-        [_on_a_leg(model, site.link, robot) for site in sites],
-        [site.link == trunk_link for site in sites],
-    )
+    on_legs = _on_legs(robot, [site.link for site in sites])
+    check_upright(positions, on_legs, [site.link == trunk_link for site in sites])
     rate = markers.rate_hz / config.frame_step
     if positions.shape[0] < 4:
         raise RetargetError(f"the recording has {positions.shape[0]} frames; at least 4 are needed")
@@ -303,8 +305,7 @@ def retarget_markers(
             break
     soles = {side: sole.link for side, sole in robot.soles.items()}
     moved = moving_feet([site.link for site in sites], soles, positions, config.planted_foot_max_m)
-    legs_seen = any(_on_a_leg(model, site.link, robot) for site in sites)
-    problems = _problems(quality, identification, config, rate, time_scale, moved, legs_seen)
+    problems = _problems(quality, identification, config, rate, time_scale, moved, any(on_legs))
     scale = time_scale or 1.0
     times = markers.first_time_s + scale * np.arange(feasible.q.shape[0]) / rate
     trajectory = JointTrajectory(times - times[0], robot.joint_names, feasible.q[:, 7:])

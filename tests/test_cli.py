@@ -32,6 +32,7 @@ def test_version(capsys):
         ["run"],
         ["demo"],
         ["evaluate"],
+        ["validate"],
         ["report"],
         ["bench"],
         ["config-schema"],
@@ -118,11 +119,12 @@ def test_existing_output_is_refused(tmp_path, capsys):
     assert "exists already" in _error_line(capsys)
 
 
-@pytest.mark.parametrize("experiment", ["stand", "hold", "run", "evaluate"])
+@pytest.mark.parametrize("experiment", ["stand", "hold", "run", "evaluate", "validate"])
 def test_config_schema_is_json(capsys, experiment):
     assert main(["config-schema", experiment]) == 0
     schema = json.loads(capsys.readouterr().out)
-    assert "duration_s" in schema["properties"]
+    key = "cases" if experiment == "validate" else "duration_s"
+    assert key in schema["properties"]
 
 
 @pytest.mark.slow

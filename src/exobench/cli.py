@@ -183,6 +183,47 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     return _evaluate(load_config(EvaluationConfig, args.config), args.out, args)
 
 
+def _cmd_validate(args: argparse.Namespace) -> int:
+    from exobench.evaluation.validation import ValidationConfig, run_validation
+    from exobench.evaluation.validation_report import write_validation
+    from exobench.io.config_file import load_config
+    from exobench.io.run_directory import check_new_run_directory, run_directory
+
+    config = load_config(ValidationConfig, args.config) if args.config else ValidationConfig()
+    if args.seeds is not None:
+        if not 1 <= args.seeds <= 100:
+            raise ConfigError(f"--seeds {args.seeds}: must be 1 to 100", hint="give --seeds 5")
+        config = config.model_copy(update={"seeds": args.seeds})
+    if args.workers is not None and args.workers < 1:
+        raise ConfigError(f"--workers {args.workers}: needs at least 1", hint="give --workers 1")
+    check_new_run_directory(args.out, args.overwrite)
+
+    def say(line: str) -> None:
+        if not args.quiet:
+            print(line, flush=True)
+
+    runs = config.runs()
+    say(f"validating over {len(config.cases)} sensing cases, {len(runs)} evaluations")
+    with run_directory(args.out, args.overwrite) as folder:
+        rows = run_validation(config, folder, workers=args.workers, progress=say)
+        summary = write_validation(folder, config, rows)
+    for name, case in summary["cases"].items():
+        waist = case["joints"]["waist"]
+        rms, peak = waist["rms_error_pct"], waist["peak_error_pct"]
+        print(
+            f"{name}: waist RMS error {_fmt(rms['mean'])} ± {_fmt(rms['sd'])} % "
+            f"(worst {_fmt(rms['max'])} %), peak error worst {_fmt(peak['max'])} %; "
+            f"verdict {case['verdict']}"
+        )
+    print(f"table: {args.out / 'errors.csv'}; figure: {args.out / 'validation.png'}")
+    # A validation that ran but missed a bound is a result, not bad input: exit 1, not 2.
+    return 0 if summary["verdict"] == "ok" else 1
+
+
+def _fmt(value: float | None) -> str:
+    return "n/a" if value is None else f"{value:.2f}"
+
+
 def _cmd_report(args: argparse.Namespace) -> int:
     from exobench.evaluation.evaluate import rebuild_report
 
@@ -206,6 +247,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
 def _cmd_config_schema(args: argparse.Namespace) -> int:
     from exobench.evaluation.config import EvaluationConfig
+    from exobench.evaluation.validation import ValidationConfig
     from exobench.experiments.hold_config import HoldConfig
     from exobench.experiments.lift_config import LiftRunConfig
     from exobench.experiments.stand import StandConfig
@@ -216,6 +258,7 @@ def _cmd_config_schema(args: argparse.Namespace) -> int:
         "hold": HoldConfig,
         "run": LiftRunConfig,
         "evaluate": EvaluationConfig,
+        "validate": ValidationConfig,
     }
     print(json.dumps(schemas[args.experiment].model_json_schema(), indent=2))
     return 0
@@ -427,6 +470,27 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--quiet", action="store_true", help="no progress bars")
     evaluate.set_defaults(handler=_cmd_evaluate)
 
+    validate = commands.add_parser(
+        "validate",
+        help="the demo's evaluation under a matrix of sensing conditions, errors vs the truth",
+        description="Run the evaluation (the demo's, or the config's) under sensing conditions "
+        "(torque noise, joint friction, model error, HRP-4-like sensing), several seeds each, "
+        "and tabulate the waist's and hips' extraction errors against the simulator's truth. "
+        "Writes runs/ (one evaluation run directory per run), errors.csv, summary.json and "
+        "validation.png.",
+    )
+    validate.add_argument(
+        "--config", type=Path, help="a YAML validation matrix (see config-schema validate)"
+    )
+    validate.add_argument("--seeds", type=int, help="seeds per random case (default 5)")
+    validate.add_argument(
+        "--workers", type=int, help="worker processes (default: one per core; 1: none)"
+    )
+    validate.add_argument("--out", type=Path, required=True, help="run directory to create")
+    validate.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
+    validate.add_argument("--quiet", action="store_true", help="no progress lines")
+    validate.set_defaults(handler=_cmd_validate)
+
     human = commands.add_parser("human", help="Chapter 2: mocap and EMG of a person lifting")
     human_commands = human.add_subparsers(dest="human_command", metavar="COMMAND")
     human_commands.required = True
@@ -501,7 +565,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     schema = commands.add_parser("config-schema", help="print the JSON schema of a config")
     schema.add_argument(
-        "experiment", nargs="?", default="stand", choices=["stand", "hold", "run", "evaluate"]
+        "experiment",
+        nargs="?",
+        default="stand",
+        choices=["stand", "hold", "run", "evaluate", "validate"],
     )
     schema.set_defaults(handler=_cmd_config_schema)
     return parser

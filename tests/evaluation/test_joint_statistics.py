@@ -54,27 +54,37 @@ def _sequence():
 
 def test_joint_statistics_known_answers(jvrc):
     names = jvrc.joint_names
-    x = np.zeros(3)
+    # Three plateaus of 1 s each: the peaks' smoothing (`PEAK_LOWPASS_HZ`) keeps their values.
+    n = 200
+    x = np.zeros(3 * n)
     tables = _tables(jvrc, {}, {}, x)
     i = names.index("WAIST_P")
-    tables.assist[:, 1 + i] = [-10.0, -40.0, -20.0]
-    tables.truth[:, 1 + i] = [-11.0, -39.0, -20.0]
-    tables.without_device[:, 1 + len(names) + i] = [-9.0, -39.0, -19.0]
-    stats = joint_statistics(tables, "WAIST_P", i, np.ones(3, dtype=bool))
+    tables.assist[:, 1 + i] = np.repeat([-10.0, -40.0, -20.0], n)
+    tables.truth[:, 1 + i] = np.repeat([-11.0, -39.0, -20.0], n)
+    tables.without_device[:, 1 + len(names) + i] = np.repeat([-9.0, -39.0, -19.0], n)
+    stats = joint_statistics(tables, "WAIST_P", i, np.ones(3 * n, dtype=bool))
     assert stats.mean_Nm == pytest.approx(-70.0 / 3)
-    assert stats.peak_Nm == -40.0 and stats.truth_peak_Nm == -39.0
+    assert stats.peak_Nm == pytest.approx(-40.0, abs=1e-9)
+    assert stats.truth_peak_Nm == pytest.approx(-39.0, abs=1e-9)
     assert stats.truth_mean_Nm == pytest.approx(-70.0 / 3)
     rms = np.sqrt(2.0 / 3.0)
     assert stats.truth_rms_error_Nm == pytest.approx(rms)
     assert stats.truth_rms_error_pct == pytest.approx(100 * rms / 39.0)
     assert stats.truth_peak_error_pct == pytest.approx(100 / 39.0)
+    # White noise on the assist moves its raw extreme by several σ, its smoothed peak hardly.
+    noisy = tables.assist[:, 1 + i] + np.random.default_rng(0).normal(0.0, 1.0, 3 * n)
+    tables.assist[:, 1 + i] = noisy
+    rough = joint_statistics(tables, "WAIST_P", i, np.ones(3 * n, dtype=bool))
+    assert abs(noisy.min() + 40.0) > 2.0
+    assert rough.peak_Nm == pytest.approx(-40.0, abs=0.8)
+    tables.assist[:, 1 + i] = np.repeat([-10.0, -40.0, -20.0], n)
     assert stats.with_device_mean_Nm == 1.0
     assert stats.without_device_mean_Nm == pytest.approx(-67.0 / 3)
     # A joint the device barely acts on has its error in N·m only.
     knee = names.index("R_KNEE")
     tables.assist[:, 1 + knee] = 0.3
     tables.truth[:, 1 + knee] = 0.5
-    knee_stats = joint_statistics(tables, "R_KNEE", knee, np.ones(3, dtype=bool))
+    knee_stats = joint_statistics(tables, "R_KNEE", knee, np.ones(3 * n, dtype=bool))
     assert knee_stats.truth_rms_error_Nm == pytest.approx(0.2)
     assert knee_stats.truth_rms_error_pct is None and knee_stats.truth_peak_error_pct is None
 

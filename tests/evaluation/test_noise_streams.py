@@ -45,3 +45,30 @@ def test_torque_noise_spreads_the_assist_by_root_two_sigma(tmp_path):
     # one noise sample for both steps it cancelled: the spread stayed the clean one.)
     spread = np.sqrt(max(noisy**2 - clean**2, 0.0))
     assert spread == pytest.approx(np.sqrt(2.0) * SIGMA_NM * np.sqrt(0.95), rel=0.15)
+
+
+@pytest.mark.slow
+def test_same_config_same_bytes_from_a_cold_cache_other_seed_other_noise(tmp_path, monkeypatch):
+    # The first evaluation solves the lift into an empty cache, the second reads it back.
+    monkeypatch.setenv("EXOBENCH_CACHE_DIR", str(tmp_path / "cache"))
+
+    def tables(name, seed):
+        config = EvaluationConfig(
+            duration_s=3.0,
+            conditions=(ConditionConfig(name="4kg", load_kg=4.0),),
+            sim=SimConfig(noise=NoiseConfig(seed=seed, joint_torque_Nm=0.5, encoder_rad=1e-4)),
+            render=False,
+        )
+        run_evaluation(config, tmp_path / name, show_progress=False)
+        folder = tmp_path / name / "conditions" / "4kg"
+        return {f.name: f.read_bytes() for f in sorted(folder.glob("*.csv"))}
+
+    cold = tables("cold", 1)
+    assert (tmp_path / "cache" / "motions").is_dir()
+    warm = tables("warm", 1)
+    other = tables("other", 2)
+    assert cold.keys() == warm.keys() and "assist.csv" in cold
+    for name in cold:
+        assert cold[name] == warm[name], name
+    assert other["with_device.csv"] != cold["with_device.csv"]
+    assert other["assist.csv"] != cold["assist.csv"]

@@ -7,6 +7,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field
 
+from exobench.devices.faults import DeviceFault
 from exobench.devices.schedule import SwitchSchedule
 from exobench.io.config_file import StrictConfig
 
@@ -118,6 +119,8 @@ class PneumaticLumbarConfig(StrictConfig):
         fill_time_constant_s: Pressure time constant while filling [s].
         vent_time_constant_s: Pressure time constant while venting [s].
         schedule: When the valve opens and closes (unknown to any controller).
+        faults: Faults injected while it is worn (`exobench.devices.faults`), unknown to any
+            controller.
     """
 
     type: Literal["pneumatic-lumbar"] = "pneumatic-lumbar"
@@ -128,6 +131,7 @@ class PneumaticLumbarConfig(StrictConfig):
     fill_time_constant_s: float = Field(default=0.4, gt=0)
     vent_time_constant_s: float = Field(default=0.6, gt=0)
     schedule: SwitchSchedule = SwitchSchedule()
+    faults: tuple[DeviceFault, ...] = ()
 
 
 class PassiveElasticConfig(StrictConfig):

@@ -221,6 +221,7 @@ class LumbarFrameMechanism:
             )
             for cfg in configs
         ]
+        self._scaled_gains = list(self._gains)
         self._all_sites = np.concatenate([self._robot_sites, self._device_sites])
         self._all_bodies = np.concatenate([self._robot_bodies, self._device_bodies])
         self._all_roots = model.body_rootid[self._all_bodies]
@@ -268,6 +269,20 @@ class LumbarFrameMechanism:
             data.qvel[self.hinge_dof[side]] = 0.0
         mujoco.mj_kinematics(model, data)
 
+    def set_attachment_share(self, name: str, share: float) -> None:
+        """Scale one strap's stiffness and damping to ``share`` of its own (a slipping strap).
+
+        Raises:
+            KeyError: If no attachment has that name (`attachment_names`).
+        """
+        i = self.attachment_names.index(name)
+        k, c, dk, dc = self._gains[i]
+        self._scaled_gains[i] = (share * k, share * c, share * dk, share * dc)
+
+    def restore_attachments(self) -> None:
+        """Every strap at its own stiffness and damping again."""
+        self._scaled_gains = list(self._gains)
+
     def hinge_angles(self, data: mujoco.MjData) -> FloatArray:
         """Flexion angle of each hinge, right then left [rad]."""
         return np.array([data.qpos[self.hinge_qpos[s]] for s in SIDES])
@@ -308,7 +323,7 @@ class LumbarFrameMechanism:
             ax = axes[i]
             along = ax[0] * dp[0] + ax[1] * dp[1] + ax[2] * dp[2]
             along_v = ax[0] * dv[0] + ax[1] * dv[1] + ax[2] * dv[2]
-            k, c, dk, dc = self._gains[i]
+            k, c, dk, dc = self._scaled_gains[i]
             axial = dk * along + dc * along_v
             forces.append([k * dp[a] + c * dv[a] + axial * ax[a] for a in range(3)])
         self.attachment_forces[:] = forces

@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from exobench.devices.config import PneumaticLumbarConfig
+from exobench.devices.faults import LeakFault, MuscleFailedFault, StrapSlipFault, ValveStuckFault
 from exobench.devices.lumbar_frame import SIDES, LumbarFrameMechanism
 from exobench.devices.mckibben import mckibben_force
 from exobench.devices.pressure import PressureDynamics
@@ -162,15 +163,30 @@ class PneumaticLumbarDevice(SimulatedDevice):
         self.mechanism.bind(scene)
 
     def reset(self, data: mujoco.MjData) -> None:
-        """Put the device on, valve closed, muscles at atmospheric pressure."""
+        """Put the device on, valve closed, muscles at atmospheric pressure, no fault yet."""
         self.mechanism.reset(data)
+        self.mechanism.restore_attachments()
         self.pressure.reset(0.0)
         self.acting_pressure_Pa = 0.0
         self.valve_open = False
 
     def step(self, data: mujoco.MjData, dt_s: float) -> None:
         """Valve, pressure, muscle forces, hinge torques and strap forces for one step."""
-        self.valve_open = self.config.schedule.is_on(float(data.time))
+        time_s = float(data.time)
+        self.valve_open = self.config.schedule.is_on(time_s)
+        leak: float | None = None
+        failed: set[int] = set()
+        for fault in self.config.faults:
+            if time_s < fault.start_s:
+                continue
+            if isinstance(fault, ValveStuckFault):
+                self.valve_open = fault.open
+            elif isinstance(fault, LeakFault):
+                leak = fault.time_constant_s
+            elif isinstance(fault, MuscleFailedFault):
+                failed.add(SIDES.index(fault.side))
+            elif isinstance(fault, StrapSlipFault):
+                self.mechanism.set_attachment_share(fault.strap, fault.remaining_share)
         pressure = self.acting_pressure_Pa = self.pressure.pressure_Pa
         self.angles = self.mechanism.hinge_angles(data)
         for i, angle in enumerate(self.angles):
@@ -178,10 +194,10 @@ class PneumaticLumbarDevice(SimulatedDevice):
             force = mckibben_force(
                 pressure, epsilon, self.config.muscle.diameter_m, self.braid_angle_rad
             )
-            self.muscle_forces[i] = force
-            self.hinge_torques[i] = -force * self.geometry.moment_arm(float(angle))
+            self.muscle_forces[i] = 0.0 if i in failed else force
+            self.hinge_torques[i] = -self.muscle_forces[i] * self.geometry.moment_arm(float(angle))
         self.mechanism.apply_attachments(data)
         self.mechanism.apply_hinge_torques(data, self.hinge_torques)
         self.robot_force, self.actuator_force = self.mechanism.robot_generalized_forces(data)
         # The pressure acting during this step was the one at its start; advance it for the next.
-        self.pressure.step(self.valve_open, dt_s)
+        self.pressure.step(self.valve_open, dt_s, leak)

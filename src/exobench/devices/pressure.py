@@ -42,9 +42,20 @@ class PressureDynamics:
         """Set the pressure [Pa]."""
         self.pressure_Pa = pressure_Pa
 
-    def step(self, valve_open: bool, dt_s: float) -> float:
-        """Advance by ``dt_s`` [s] with the valve open or closed; return the new pressure [Pa]."""
+    def step(
+        self, valve_open: bool, dt_s: float, leak_time_constant_s: float | None = None
+    ) -> float:
+        """Advance by ``dt_s`` [s] with the valve open or closed; return the new pressure [Pa].
+
+        With a leak (time constant ``τ_L`` [s]), ``dP/dt = (P_target − P) / τ − P / τ_L``: the
+        pressure settles at ``P_target τ_L / (τ_L + τ)``, integrated exactly as well.
+        """
         target = self.target_Pa if valve_open else 0.0
         tau = self.fill_s if target > self.pressure_Pa else self.vent_s
-        self.pressure_Pa = target + (self.pressure_Pa - target) * math.exp(-dt_s / tau)
+        if leak_time_constant_s is None:
+            self.pressure_Pa = target + (self.pressure_Pa - target) * math.exp(-dt_s / tau)
+            return self.pressure_Pa
+        rate = 1.0 / tau + 1.0 / leak_time_constant_s
+        settled = (target / tau) / rate
+        self.pressure_Pa = settled + (self.pressure_Pa - settled) * math.exp(-dt_s * rate)
         return self.pressure_Pa

@@ -6,6 +6,7 @@ from typing import Literal
 
 from pydantic import Field
 
+from exobench.control.safety_monitor import SafetyMonitorConfig
 from exobench.devices import DeviceConfig
 from exobench.experiments.lift_config import (
     ControllerConfig,
@@ -60,6 +61,7 @@ class EvaluationConfig(StrictConfig):
             replay with step 1's measured torques fed forward).
         replay_correction_cutoff_hz: Low-pass cutoff of those corrections [Hz].
         duration_s: Length of each step [s].
+        safety: The safety monitor beside step 1's tracker.
         motion: The built-in lift, or a recorded one (a retargeted trial's ``trajectory.csv``,
             made into the lift–hold–lower sequence: `RecordedMotionConfig`), or a session's trial
             retargeted on first use and cached (`RetargetedTrialConfig`).
@@ -78,6 +80,7 @@ class EvaluationConfig(StrictConfig):
     replay_corrections: int = Field(default=1, ge=0, le=10)
     replay_correction_cutoff_hz: float = Field(default=1.0, gt=0.0, le=20.0)
     duration_s: float = Field(default=20.0, gt=0, le=600)
+    safety: SafetyMonitorConfig = SafetyMonitorConfig()
     motion: LiftMotionConfig | RecordedMotionConfig | RetargetedTrialConfig = LiftMotionConfig()
     robot: RobotConfig = RobotConfig()
     sim: SimConfig = SimConfig()
@@ -97,6 +100,7 @@ class EvaluationConfig(StrictConfig):
         return LiftRunConfig(
             duration_s=self.duration_s,
             controller=controller,
+            safety=self.safety,
             motion=self.motion,
             load_kg_per_wrist=condition.load_kg / 2.0,
             device=device,

@@ -150,3 +150,49 @@ def assist_vs_flexion(path: Path, indices: dict[str, dict[str, Any]]) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)
+
+
+def device_state(
+    path: Path,
+    state_columns: list[str],
+    state: np.ndarray,
+    controller: np.ndarray,
+    faults: list[str],
+    starts_s: list[float],
+    title: str,
+) -> None:
+    """The device's valve and pressure, each side's hinge torque, and the path parameter.
+
+    Each injected fault is a dashed line at its start, named in the legend.
+    """
+    plt = _pyplot()
+    column = {name: i for i, name in enumerate(state_columns)}
+    fig, axes = plt.subplots(3, 1, figsize=(9, 6.5), sharex=True)
+    t = state[:, 0]
+    if "pressure_MPa" in column:
+        axes[0].plot(t, state[:, column["pressure_MPa"]], lw=1.2, label="pressure [MPa]")
+    if "valve_open" in column:
+        axes[0].plot(
+            t, 0.1 * state[:, column["valve_open"]], lw=1, ls=":", label="valve open (0.1)"
+        )
+    axes[0].set_ylabel("pressure [MPa]")
+    for side in ("right", "left"):
+        name = f"hinge_{side}_extension_torque_Nm"
+        if name in column:
+            axes[1].plot(t, state[:, column[name]], lw=1.2, label=f"{side} hinge")
+    axes[1].set_ylabel("hinge extension\ntorque [N·m]")
+    axes[2].plot(controller[:, 0], controller[:, 1], lw=1.2, color="k", label="x")
+    axes[2].set_ylabel("path parameter x [-]")
+    axes[2].set_xlabel("time [s]")
+    for k, (fault, start) in enumerate(zip(faults, starts_s, strict=True)):
+        for ax in axes:
+            ax.axvline(
+                start, color=f"C{3 + k}", ls="--", lw=1, label=fault if ax is axes[0] else None
+            )
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="upper right")
+    axes[0].set_title(f"{title}: the device's state")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from scipy.ndimage import gaussian_filter1d
 
 from exobench.evaluation.condition_facts import ConditionFacts
 from exobench.io.timeseries import read_timeseries_csv
@@ -64,6 +65,30 @@ def key_joints(robot: RobotModel) -> dict[str, str]:
     return {k: v for k, v in keys.items() if v}
 
 
+PEAK_LOWPASS_HZ = 5.0
+"""Half-power frequency of the smoothing the peaks are taken through [Hz].
+
+A peak read off the raw samples is the largest of thousands of noisy readings: with 1 N·m of
+torque noise in each step it picks up 4 to 5 N·m of noise (3.5 σ of the two steps' difference),
+5 % of the demo's peak. The device's assist changes far slower (the valve's fill and vent time
+constants are 0.4 and 0.6 s; the motion lies below 1 Hz), so the peaks of extracted and true
+assist alike are taken from both through the same zero-phase Gaussian smoothing, half power at
+5 Hz; a Gaussian never overshoots, so a smoothed peak is never larger than the signal's. Means
+and RMS errors use the raw samples.
+"""
+
+
+def lowpass_for_peaks(time_s: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """``values`` (samples first) smoothed for their peaks (`PEAK_LOWPASS_HZ`)."""
+    if time_s.size < 3:
+        return values
+    period = float(np.median(np.diff(time_s)))
+    # |H(f)| = exp(−(2π f σ)² / 2) is 1/√2 at f = √(ln 2) / (2π σ).
+    sigma_samples = np.sqrt(np.log(2.0)) / (2.0 * np.pi * PEAK_LOWPASS_HZ * period)
+    smooth: np.ndarray = gaussian_filter1d(values, sigma_samples, axis=0, mode="nearest")
+    return smooth
+
+
 def _signed_peak(values: np.ndarray) -> float:
     return float(values[np.argmax(np.abs(values))]) if values.size else float("nan")
 
@@ -75,9 +100,11 @@ class JointAssistStatistics:
     Attributes:
         joint: The joint.
         mean_Nm: Mean extracted assist [N·m].
-        peak_Nm: Extracted assist of largest magnitude, signed [N·m].
+        peak_Nm: Extracted assist of largest magnitude, signed, low-passed (`PEAK_LOWPASS_HZ`)
+            [N·m].
         truth_mean_Nm: Mean of the device's true generalized force on the joint [N·m].
-        truth_peak_Nm: Its value of largest magnitude, signed [N·m].
+        truth_peak_Nm: Its value of largest magnitude, signed, through the same low-pass
+            [N·m].
         truth_rms_error_Nm: RMS of extracted minus true [N·m].
         truth_rms_error_pct: The same as % of the true peak (None where the device barely acts
             on the joint: true peak ≤ 1 N·m).
@@ -143,8 +170,11 @@ def joint_statistics(
     """
     assist = tables.assist[window, 1 + index]
     truth = tables.truth[window, 1 + index]
-    peak_truth = float(np.abs(truth).max())
-    peak_assist = float(np.abs(assist).max())
+    time_s = tables.assist[:, 0]
+    smooth_assist = lowpass_for_peaks(time_s, tables.assist[:, 1 + index])[window]
+    smooth_truth = lowpass_for_peaks(time_s, tables.truth[:, 1 + index])[window]
+    peak_truth = float(np.abs(smooth_truth).max())
+    peak_assist = float(np.abs(smooth_assist).max())
     rms_error = float(np.sqrt(np.mean((assist - truth) ** 2)))
     # A joint the device does not act on (the knees: its straps are above them) has no true
     # peak to take a percentage of; its error is reported in N·m only.
@@ -152,9 +182,9 @@ def joint_statistics(
     return JointAssistStatistics(
         joint=joint,
         mean_Nm=float(assist.mean()),
-        peak_Nm=_signed_peak(assist),
+        peak_Nm=_signed_peak(smooth_assist),
         truth_mean_Nm=float(truth.mean()),
-        truth_peak_Nm=_signed_peak(truth),
+        truth_peak_Nm=_signed_peak(smooth_truth),
         truth_rms_error_Nm=rms_error,
         truth_rms_error_pct=100.0 * rms_error / peak_truth if relative else None,
         truth_peak_error_pct=(
@@ -171,8 +201,10 @@ def condition_metrics(
     """Phases, per-phase and whole-motion assist for the key joints, accuracy, a verdict.
 
     The verdict is ``ok`` only if neither step fell, the robot lifted (left the start and
-    reached the lift's end) and every number is finite; otherwise it says why, and the assist
-    figures are left out rather than shown as if valid.
+    reached the lift's end), every number is finite, no device fault was injected and the
+    safety monitor never held the tracker; otherwise it says why. The assist figures are left
+    out rather than shown as if valid after a fall, a lift not completed or non-finite numbers;
+    a fault or a safety stop alone keeps them (they show what the faulty device did).
     """
     times, x = tables.controller[:, 0], tables.controller[:, 1]
     phases = find_phases(times, x, facts.lift_end_x, facts.hold_end_x)
@@ -193,7 +225,12 @@ def condition_metrics(
         window = np.zeros(sample_times.size, dtype=bool)
     if not np.all(np.isfinite(tables.assist)):
         problems.append("the extracted torques are not finite")
-    verdict = "ok" if not problems else "; ".join(problems)
+    # An injected fault and a safety stop are named in the verdict (no run with either is
+    # `ok`), but they do not hide the figures: what a faulty device gave is what they show.
+    named = [f"fault: {fault}" for fault in facts.faults]
+    if facts.safety_stop:
+        named.append(f"the safety monitor held the tracker ({facts.safety_stop})")
+    verdict = "; ".join([*named, *problems]) if problems or named else "ok"
     if problems or not window.any():
         return ConditionMetrics(phases, verdict, None)
     names = robot.joint_names
@@ -211,6 +248,7 @@ def condition_metrics(
         for phase, (t0, t1) in phases.items()
         if np.any((sample_times >= t0) & (sample_times <= t1))
     }
+    smooth = lowpass_for_peaks(tables.assist[:, 0], tables.assist)
     # Residual: step 2 does not replay step 1 exactly (servo tracking under other loads).
     angle = [tables.sensor_columns.index(f"jointAngles_{n}_rad") for n in names]
     difference = tables.without_device[window][:, angle] - tables.with_device[window][:, angle]
@@ -221,6 +259,6 @@ def condition_metrics(
         per_phase,
         replay_difference_rms_deg=float(np.degrees(np.sqrt(np.mean(difference**2)))),
         all_joints_peak_assist_Nm={
-            name: _signed_peak(tables.assist[window, 1 + i]) for i, name in enumerate(names)
+            name: _signed_peak(smooth[window, 1 + i]) for i, name in enumerate(names)
         },
     )

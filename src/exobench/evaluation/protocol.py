@@ -40,8 +40,9 @@ def run_condition(
 
     Files: ``with_device.csv`` and ``without_device.csv`` (sensors, every control period),
     ``assist.csv`` (step 3), ``device_truth.csv`` (the device's generalized force in step 1 at
-    the same times), ``controller.csv``, ``reference.csv`` (``f_trg(x)``, and the device's part
-    of it: the field's curve), ``strip.png``.
+    the same times), ``device_state.csv`` (its valve, pressure, muscle, hinge and strap state,
+    for a device that has one), ``controller.csv``, ``reference.csv`` (``f_trg(x)``, and the
+    device's part of it: the field's curve), ``strip.png``.
 
     Args:
         config: The evaluation.
@@ -97,6 +98,13 @@ def run_condition(
             zip(robot.joint_names, errors_deg.tolist(), strict=True)
         ),
         replays=replayed.replays,
+        faults=[fault.describe() for fault in getattr(run.device, "faults", ())],
+        fault_starts_s=[fault.start_s for fault in getattr(run.device, "faults", ())],
+        safety_stop=(
+            f"{setup.safety.reason} at t = {setup.safety.held_at_s:.2f} s"
+            if setup.safety is not None and setup.safety.held_at_s is not None
+            else None
+        ),
     )
     if config.render:
         chosen = strip_postures(step1.postures, setup.lift_end_x, setup.path)
@@ -163,6 +171,25 @@ def _write_tables(
         ["time_s", *(f"device_tau_{n}_Nm" for n in robot.joint_names)],
         force,
     )
+    # The device's own state (valve, pressure, muscles, hinges, straps) at the same times: what
+    # a fault does to the device shows there.
+    state = [
+        i
+        for i, name in enumerate(truth.device_columns)
+        if i > 0 and not name.startswith(("device_tau_", "device_actuator_tau_"))
+    ]
+    if state and truth.device_truth.size:
+        values = truth.device_truth
+        write_timeseries_csv(
+            folder / "device_state.csv",
+            ["time_s", *(truth.device_columns[i] for i in state)],
+            np.column_stack(
+                [
+                    assist[:, 0],
+                    *(np.interp(assist[:, 0], values[:, 0], values[:, i]) for i in state),
+                ]
+            ),
+        )
 
 
 def _fall(run: ScenarioRun) -> str | None:

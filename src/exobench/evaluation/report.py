@@ -18,6 +18,7 @@ import jinja2
 
 from exobench.evaluation import figures
 from exobench.evaluation.metrics import ConditionTables
+from exobench.io.timeseries import read_timeseries_csv
 from exobench.robot.model import RobotModel
 
 TEMPLATE = "report.html.j2"
@@ -65,6 +66,20 @@ def build_report(folder: Path, robot: RobotModel) -> Path:
             path = figure_dir / f"{key}_{name}.png"
             draw(path)
             images[f"{key}_{name}"] = _data_uri(path)
+        state_file = folder / "conditions" / name / "device_state.csv"
+        if state_file.is_file():
+            state_columns, state = read_timeseries_csv(state_file)
+            path = figure_dir / f"device_{name}.png"
+            figures.device_state(
+                path,
+                state_columns,
+                state,
+                table.controller,
+                condition.get("faults", []),
+                condition.get("fault_starts_s", []),
+                title,
+            )
+            images[f"device_{name}"] = _data_uri(path)
         strip = folder / "conditions" / name / "strip.png"
         if strip.is_file():
             images[f"strip_{name}"] = _data_uri(strip)

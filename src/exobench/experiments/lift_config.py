@@ -6,6 +6,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field
 
+from exobench.control.safety_monitor import SafetyMonitorConfig
 from exobench.control.torque_tracking import TorqueTrackingConfig
 from exobench.control.vector_field import VectorFieldTrackerConfig
 from exobench.devices import DeviceConfig, PneumaticLumbarConfig
@@ -89,6 +90,7 @@ class LiftRunConfig(StrictConfig):
             retargeted on first use and cached (`RetargetedTrialConfig`).
         reference: Model of ``f(x)``: ``inverse-dynamics`` rows or the thesis's ``pendulum``.
         observer: The assist-torque observer.
+        safety: The safety monitor beside the tracker (`SafetyMonitor`).
         load_kg_per_wrist: Mass at each wrist [kg] (known to the controller's model).
         device: The device worn (unknown to the controller); null for none.
         robot: The robot.
@@ -101,6 +103,7 @@ class LiftRunConfig(StrictConfig):
     motion: LiftMotionConfig | RecordedMotionConfig | RetargetedTrialConfig = LiftMotionConfig()
     reference: Literal["inverse-dynamics", "pendulum"] = "inverse-dynamics"
     observer: ObserverConfig = ObserverConfig()
+    safety: SafetyMonitorConfig = SafetyMonitorConfig()
     load_kg_per_wrist: float = Field(default=2.0, ge=0, le=20)
     device: DeviceConfig | None = Field(default_factory=default_lift_device)
     robot: RobotConfig = RobotConfig()

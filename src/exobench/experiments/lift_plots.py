@@ -35,7 +35,7 @@ def plot_run(
         axes[0].axhspan(start, end, alpha=0.08, color={"lift": "g", "hold": "b"}.get(name, "r"))
     axes[0].set_ylabel("path parameter x [-]")
     axes[0].set_ylim(-0.05, 1.05)
-    axes[0].set_title(f"{robot.description.name}: lift with {type(setup.controller).__name__}")
+    axes[0].set_title(f"{robot.description.name}: lift with {type(setup.tracker).__name__}")
     axes[1].plot(series[:, 0], series[:, columns.index(f"jointTorques_{setup.joint}_Nm")])
     axes[1].set_ylabel(f"{setup.joint} motor torque [N·m]\n(+ = bending forward)")
     axes[2].plot(t, controller_log[:, 4], label="f(x): needed without device")

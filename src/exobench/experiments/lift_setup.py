@@ -6,6 +6,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from exobench.control.path_command import PathCommand
+from exobench.control.safety_monitor import SafetyMonitor
 from exobench.control.torque_tracking import TorqueTrackingController
 from exobench.control.vector_field import VectorFieldTracker
 from exobench.errors import ConfigError, RobotModelError
@@ -89,7 +90,7 @@ class LiftSetup:
         lift_end = self.path.phases[0][2] if self.path.phases else 1.0
         self.lift_end_x = float(lift_end)
         self.field: VectorField | None = None
-        self.controller: VectorFieldTracker | TorqueTrackingController
+        self.tracker: VectorFieldTracker | TorqueTrackingController
         if isinstance(config.controller, VectorFieldControllerConfig):
             grid = self.reference.x_grid
             on_path = self.path.joint_names.index(joint)
@@ -106,7 +107,7 @@ class LiftSetup:
             self.field = VectorField(
                 grid, device_share * self.reference.values[:, 0], config.controller.field, joint_rad
             )
-            self.controller = VectorFieldTracker(
+            self.tracker = VectorFieldTracker(
                 self.command,
                 self.field,
                 self.observer,
@@ -115,7 +116,7 @@ class LiftSetup:
                 config.controller.tracker,
             )
         else:
-            self.controller = TorqueTrackingController(
+            self.tracker = TorqueTrackingController(
                 self.command,
                 self.reference,
                 self.joint_index,
@@ -123,6 +124,13 @@ class LiftSetup:
                 config.controller.gains,
                 observer=self.observer,
             )
+        self.safety: SafetyMonitor | None = None
+        self.controller: VectorFieldTracker | TorqueTrackingController | SafetyMonitor
+        self.controller = self.tracker
+        if config.safety.enabled:
+            limit = float(robot.joint_effort_limits()[self.joint_index])
+            self.safety = SafetyMonitor(self.tracker, self.joint_index, limit, config.safety)
+            self.controller = self.safety
 
 
 def _phase(trajectory: JointTrajectory, name: str) -> JointTrajectory:

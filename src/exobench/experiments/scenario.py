@@ -21,14 +21,16 @@ from exobench.control.controller import Controller
 from exobench.control.posture_hold import PostureHoldController
 from exobench.devices import DeviceConfig, build_device
 from exobench.experiments.control_loop import LoopTiming, run_control_loop
+from exobench.experiments.fall_monitor import FallMonitor
 from exobench.experiments.recorder import Recorder
 from exobench.experiments.sensor_recorder import SensorRecorder
+from exobench.robot.interface import FallVerdict
 from exobench.robot.model import RobotModel
 from exobench.robot.robot_config import RobotConfig
 from exobench.robot.standing_posture import StandingPosture
 from exobench.sim.config import SimConfig
 from exobench.sim.device import SimulatedDevice
-from exobench.sim.fall_detection import FallVerdict, detect_fall
+from exobench.sim.fall_detection import detect_fall
 from exobench.sim.plant import MujocoPlant
 from exobench.sim.scene import build_scene
 
@@ -138,14 +140,17 @@ class Scenario(Generic[PlanT]):
             load_kg_per_wrist: Mass held at each wrist [kg].
             device: The device worn; None for none.
             duration_s: Simulated time [s].
-            plan: Makes the control plan for the loaded robot.
+            plan: Makes the control plan for the loaded robot as the controller knows it
+                (``robot.model_error`` off the true one, which the world uses).
 
         Returns:
             The scenario.
         """
         model = robot.load(sim.fixed_base, load_kg_per_wrist)
         devices = (build_device(model, device),) if device is not None else ()
-        return cls(model, sim, plan(model), duration_s, devices)
+        # The world is the true robot; the controller plans with the model it believes in.
+        believed = robot.load_believed(sim.fixed_base, load_kg_per_wrist)
+        return cls(model, sim, plan(believed), duration_s, devices)
 
     @classmethod
     def from_config(
@@ -196,11 +201,13 @@ class ScenarioRun:
         plant: The simulated world after the run (truth logs, warnings).
         series: Sensor readings, ``steps + 1`` rows of `sensor_columns`.
         timing: Wall time and control-step durations.
+        sensor_fall: The fall verdict from the robot's sensors alone (`SensorFallDetector`).
     """
 
     plant: MujocoPlant
     series: FloatArray
     timing: LoopTiming
+    sensor_fall: FallVerdict = field(default_factory=lambda: FallVerdict(False))
 
     # The logs are copied out once: summaries, plots and tables each read them, and a device log
     # of a 20 s run is tens of megabytes.
@@ -220,7 +227,11 @@ class ScenarioRun:
         return self.plant.device_truth.columns
 
     def fall(self) -> FallVerdict:
-        """Whether and when the robot fell."""
+        """Whether and when the robot fell, as its own sensors tell (what a lab would know)."""
+        return self.sensor_fall
+
+    def truth_fall(self) -> FallVerdict:
+        """The same from the simulator's truth (base height and attitude): the cross-check."""
         return detect_fall(self.truth)
 
 
@@ -248,12 +259,13 @@ def run_scenario(
     """
     plant = plant if plant is not None else scenario.build_plant()
     sensors = SensorRecorder()
+    monitor = FallMonitor(scenario.robot)
     timing = run_control_loop(
         plant,
         scenario.controller,
         scenario.steps if steps is None else steps,
-        (sensors, *recorders),
+        (sensors, monitor, *recorders),
         label,
         show_progress,
     )
-    return ScenarioRun(plant, sensors.table(), timing)
+    return ScenarioRun(plant, sensors.table(), timing, monitor.verdict)

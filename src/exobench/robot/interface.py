@@ -57,6 +57,21 @@ class Sensors:
 
 
 @dataclass(frozen=True)
+class FallVerdict:
+    """Whether and when the robot fell.
+
+    Attributes:
+        fell: True if a fall (or a divergence) was detected.
+        time_s: When it first was (None if it was not).
+        reason: What was exceeded.
+    """
+
+    fell: bool
+    time_s: float | None = None
+    reason: str = ""
+
+
+@dataclass(frozen=True)
 class JointCommand:
     """Joint position targets for the servos.
 

@@ -113,6 +113,26 @@ class NoiseConfig(StrictConfig):
     accelerometer_m_s2: float = Field(default=0.0, ge=0)
 
 
+class TorqueSensingConfig(StrictConfig):
+    """How the joint torques are sensed: from the motor current, as on HRP-4 (no torque sensors).
+
+    The reading is the motor's torque, ``K_t N i``: what the joint's friction (the gear's Coulomb
+    and viscous friction, `JointDynamics.frictionloss_Nm` and ``damping_Nms_per_rad`` in the
+    plant) takes from it never reaches the reading, which is therefore off the torque the link
+    receives by that friction. On top of it, per joint, a constant offset of the current
+    amplifier and the quantization of the current ADC.
+
+    Attributes:
+        bias_Nm: Standard deviation of each joint's constant offset [N·m]; the offsets belong to
+            the robot (drawn once from the noise seed), so every run of an evaluation sees the
+            same ones.
+        quantization_Nm: Resolution of the reading (its least significant bit) [N·m]; 0: none.
+    """
+
+    bias_Nm: float = Field(default=0.0, ge=0)
+    quantization_Nm: float = Field(default=0.0, ge=0)
+
+
 class SimConfig(StrictConfig):
     """The simulated world.
 
@@ -126,6 +146,7 @@ class SimConfig(StrictConfig):
         joints: Joint dynamics.
         contact: Foot–floor contact.
         noise: Sensor noise.
+        torque_sensing: How joint torques are sensed (offsets, resolution).
         settle_s: Pre-settled start: for this long before ``t = 0`` the servos hold the start
             posture with the loads and devices on (no device switched), starting from that
             posture sagged by the torques that hold it, so that no settling transient reaches
@@ -140,6 +161,7 @@ class SimConfig(StrictConfig):
     joints: JointDynamicsConfig = JointDynamicsConfig()
     contact: ContactConfig = ContactConfig()
     noise: NoiseConfig = NoiseConfig()
+    torque_sensing: TorqueSensingConfig = TorqueSensingConfig()
     settle_s: float = Field(default=1.0, ge=0.0, le=10.0)
 
     @model_validator(mode="after")

@@ -1,28 +1,14 @@
-"""Deciding from ground truth whether the robot fell."""
+"""Deciding from ground truth whether the robot fell (the cross-check of `SensorFallDetector`)."""
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
+from exobench.robot.interface import FallVerdict
 from exobench.sim.ground_truth import TRUTH_COLUMNS
 
-
-@dataclass(frozen=True)
-class FallVerdict:
-    """Whether and when the robot fell.
-
-    Attributes:
-        fell: True if the base dropped or tilted past the thresholds.
-        time_s: When it first did (None if it did not).
-        reason: What was exceeded.
-    """
-
-    fell: bool
-    time_s: float | None = None
-    reason: str = ""
+__all__ = ["FallVerdict", "detect_fall"]
 
 
 def detect_fall(

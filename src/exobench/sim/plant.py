@@ -16,6 +16,7 @@ from exobench.sim.ground_truth import GroundTruthLog, RowLog
 from exobench.sim.joint_servo import JointServo
 from exobench.sim.scene import Scene
 from exobench.sim.sensor_noise import SensorNoise
+from exobench.sim.torque_sensing import MotorCurrentTorqueSensing
 
 FloatArray = NDArray[np.float64]
 
@@ -37,8 +38,8 @@ class MujocoPlant:
     """The MuJoCo world stepped one control period per `command`.
 
     The servos run at the physics rate inside MuJoCo (position actuators), the sensors are read
-    at the control rate and pass through `SensorNoise`. Ground truth goes to ``truth`` every
-    physics step.
+    at the control rate and pass through `SensorNoise` and `MotorCurrentTorqueSensing`. Ground
+    truth goes to ``truth`` every physics step.
 
     Args:
         scene: The compiled scene.
@@ -58,6 +59,9 @@ class MujocoPlant:
         self.model = scene.model
         self.data = mujoco.MjData(self.model)
         self.noise = SensorNoise(scene.config.noise, noise_stream)
+        self.torque_sensing = MotorCurrentTorqueSensing(
+            scene.config.torque_sensing, scene.robot.n_joints, scene.config.noise.seed
+        )
         self.truth = self._new_truth_log()
         self.device_truth = self._new_device_log()
         self.record_truth = record_truth
@@ -209,7 +213,8 @@ class MujocoPlant:
             gyro_rad_s=np.array(s[gyro]) if gyro else zero,
             accelerometer_m_s2=np.array(s[accel]) if accel else zero,
         )
-        return self.noise.apply(clean)
+        # The current's noise is measured with it, then offset and quantized by the ADC.
+        return self.torque_sensing.apply(self.noise.apply(clean))
 
     def command(self, command: JointCommand) -> None:
         """Set the servo targets and integrate one control period.

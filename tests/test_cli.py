@@ -33,6 +33,7 @@ def test_version(capsys):
         ["demo"],
         ["evaluate"],
         ["validate"],
+        ["calibrate"],
         ["report"],
         ["bench"],
         ["config-schema"],
@@ -119,7 +120,9 @@ def test_existing_output_is_refused(tmp_path, capsys):
     assert "exists already" in _error_line(capsys)
 
 
-@pytest.mark.parametrize("experiment", ["stand", "hold", "run", "evaluate", "validate"])
+@pytest.mark.parametrize(
+    "experiment", ["stand", "hold", "run", "evaluate", "validate", "calibrate"]
+)
 def test_config_schema_is_json(capsys, experiment):
     assert main(["config-schema", experiment]) == 0
     schema = json.loads(capsys.readouterr().out)

@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
+import threading
 from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
@@ -72,7 +74,7 @@ def _cmd_sim_stand(args: argparse.Namespace) -> int:
     if args.no_snapshot:
         data["snapshot"] = False
     config = validate_config(StandConfig, data, str(args.config or "options"))
-    check_new_run_directory(args.out, args.overwrite)
+    check_new_run_directory(args.out, args.overwrite, _inputs(args))
     summary = run_stand(config, args.out, overwrite=args.overwrite, show_progress=not args.quiet)
     keys = ("fell", "com_drift_m", "mujoco_warnings", "foot_force_weight_error_pct")
     return _report_run(summary.as_json(), keys, config.snapshot, args.out)
@@ -115,7 +117,7 @@ def _cmd_sim_hold(args: argparse.Namespace) -> int:
     if args.no_snapshot:
         data["snapshot"] = False
     config = validate_config(HoldConfig, data, str(args.config or "options"))
-    check_new_run_directory(args.out, args.overwrite)
+    check_new_run_directory(args.out, args.overwrite, _inputs(args))
     summary = run_hold(config, args.out, overwrite=args.overwrite, show_progress=not args.quiet)
     keys = ("fell", "waist_servo_torque_change_Nm", "device_waist_torque_truth_Nm")
     return _report_run(summary.as_json(), keys, config.snapshot, args.out)
@@ -135,7 +137,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if args.no_render:
         data["render"] = False
     config = validate_config(LiftRunConfig, data, str(args.config))
-    check_new_run_directory(args.out, args.overwrite)
+    check_new_run_directory(args.out, args.overwrite, _inputs(args))
     summary = run_lift(config, args.out, overwrite=args.overwrite, show_progress=not args.quiet)
     keys = (
         "fell",
@@ -149,11 +151,17 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return _report_run(summary.as_json(), keys, config.render, args.out)
 
 
+def _inputs(args: argparse.Namespace) -> list[Path]:
+    """The files a command reads (its config, session, recording, marker map)."""
+    names = ("config", "session", "input", "markers")
+    return [value for name in names if isinstance(value := getattr(args, name, None), Path)]
+
+
 def _evaluate(config: Any, out: Path, args: argparse.Namespace) -> int:
     from exobench.evaluation.evaluate import run_evaluation
     from exobench.io.run_directory import check_new_run_directory
 
-    check_new_run_directory(out, args.overwrite)
+    check_new_run_directory(out, args.overwrite, _inputs(args))
     summary = run_evaluation(config, out, overwrite=args.overwrite, show_progress=not args.quiet)
     for name, condition in summary.conditions.items():
         waist = (condition.metrics.assist or {}).get("waist")
@@ -196,7 +204,7 @@ def _cmd_validate(args: argparse.Namespace) -> int:
         config = config.model_copy(update={"seeds": args.seeds})
     if args.workers is not None and args.workers < 1:
         raise ConfigError(f"--workers {args.workers}: needs at least 1", hint="give --workers 1")
-    check_new_run_directory(args.out, args.overwrite)
+    check_new_run_directory(args.out, args.overwrite, _inputs(args))
 
     def say(line: str) -> None:
         if not args.quiet:
@@ -224,6 +232,29 @@ def _fmt(value: float | None) -> str:
     return "n/a" if value is None else f"{value:.2f}"
 
 
+def _cmd_calibrate(args: argparse.Namespace) -> int:
+    from exobench.experiments.calibration import CalibrationConfig, run_calibration
+    from exobench.io.config_file import load_config
+    from exobench.io.run_directory import check_new_run_directory
+
+    config = load_config(CalibrationConfig, args.config) if args.config else CalibrationConfig()
+    check_new_run_directory(args.out, args.overwrite, _inputs(args))
+    summary = run_calibration(
+        config, args.out, overwrite=args.overwrite, show_progress=not args.quiet
+    )
+    joints = summary["joints"]
+    worst = max(joints.values(), key=lambda j: j["threshold_Nm"])
+    print(
+        f"{len(joints)} joints identified; Coulomb friction "
+        f"{min(j['coulomb_Nm'] for j in joints.values()):.2f} to "
+        f"{max(j['coulomb_Nm'] for j in joints.values()):.2f} N·m, noise "
+        f"{max(j['noise_Nm'] for j in joints.values()):.2f} N·m at most; largest contact "
+        f"threshold {worst['threshold_Nm']:.2f} N·m ({worst['joint']})"
+    )
+    print(f"table: {args.out / 'joints.csv'}; figure: {args.out / 'calibration.png'}")
+    return 0
+
+
 def _cmd_report(args: argparse.Namespace) -> int:
     from exobench.evaluation.evaluate import rebuild_report
 
@@ -237,6 +268,9 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
     if args.out.parent and not args.out.parent.exists():
         raise ExobenchError(f"folder {args.out.parent} does not exist", hint="create it first")
+    if args.out.is_dir():
+        # Found before minutes of measuring, not after.
+        raise ExobenchError(f"{args.out} is a folder", hint="give --out a JSON file's path")
     results = run_bench()
     tmp = args.out.with_name(f".{args.out.name}.partial")
     write_json(tmp, results)
@@ -248,6 +282,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 def _cmd_config_schema(args: argparse.Namespace) -> int:
     from exobench.evaluation.config import EvaluationConfig
     from exobench.evaluation.validation import ValidationConfig
+    from exobench.experiments.calibration import CalibrationConfig
     from exobench.experiments.hold_config import HoldConfig
     from exobench.experiments.lift_config import LiftRunConfig
     from exobench.experiments.stand import StandConfig
@@ -259,6 +294,7 @@ def _cmd_config_schema(args: argparse.Namespace) -> int:
         "run": LiftRunConfig,
         "evaluate": EvaluationConfig,
         "validate": ValidationConfig,
+        "calibrate": CalibrationConfig,
     }
     print(json.dumps(schemas[args.experiment].model_json_schema(), indent=2))
     return 0
@@ -284,7 +320,7 @@ def _cmd_human_analyze(args: argparse.Namespace) -> int:
     from exobench.human.session import load_session
     from exobench.io.run_directory import check_new_run_directory, run_directory
 
-    check_new_run_directory(args.out, args.overwrite)
+    check_new_run_directory(args.out, args.overwrite, _inputs(args))
     session = load_session(args.session)
     analysis = analyze_session(session, args.session.parent, None if args.quiet else _say)
     with run_directory(args.out, args.overwrite) as folder:
@@ -302,7 +338,7 @@ def _cmd_chain(args: argparse.Namespace) -> int:
     from exobench.evaluation.person_to_robot import PersonToRobotConfig, run_person_to_robot
     from exobench.io.run_directory import check_new_run_directory
 
-    check_new_run_directory(args.out, args.overwrite)
+    check_new_run_directory(args.out, args.overwrite, _inputs(args))
     config = PersonToRobotConfig(
         trial=args.trial, target_pressure_MPa=args.pressure_MPa, duration_s=args.duration_s
     )
@@ -346,7 +382,7 @@ def _cmd_retarget(args: argparse.Namespace) -> int:
     config = RetargetConfig(
         marker_map=args.markers, frame_step=args.frame_step, up_axis=args.up_axis
     )
-    check_new_run_directory(args.out, args.overwrite)
+    check_new_run_directory(args.out, args.overwrite, _inputs(args))
     done = retarget_recording(
         recording,
         RobotConfig().load(False, 0.0),
@@ -491,6 +527,23 @@ def build_parser() -> argparse.ArgumentParser:
     validate.add_argument("--quiet", action="store_true", help="no progress lines")
     validate.set_defaults(handler=_cmd_validate)
 
+    calibrate = commands.add_parser(
+        "calibrate",
+        help="the robot on a stand, every joint swept: friction, armature, offsets, noise",
+        description="Hang the robot on a stand, sweep every joint (legs, waist, arms, neck) "
+        "with slow sinusoids and identify each joint's Coulomb and viscous friction, armature, "
+        "torque-reading offset and noise from its encoders and torque readings, and the "
+        "threshold a contact must exceed there. Writes config.yaml, timeseries.csv, "
+        "calibration.json, joints.csv and calibration.png.",
+    )
+    calibrate.add_argument(
+        "--config", type=Path, help="a YAML calibration (see config-schema calibrate)"
+    )
+    calibrate.add_argument("--out", type=Path, required=True, help="run directory to create")
+    calibrate.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
+    calibrate.add_argument("--quiet", action="store_true", help="no progress bar")
+    calibrate.set_defaults(handler=_cmd_calibrate)
+
     human = commands.add_parser("human", help="Chapter 2: mocap and EMG of a person lifting")
     human_commands = human.add_subparsers(dest="human_command", metavar="COMMAND")
     human_commands.required = True
@@ -568,16 +621,27 @@ def build_parser() -> argparse.ArgumentParser:
         "experiment",
         nargs="?",
         default="stand",
-        choices=["stand", "hold", "run", "evaluate", "validate"],
+        choices=["stand", "hold", "run", "evaluate", "validate", "calibrate"],
     )
     schema.set_defaults(handler=_cmd_config_schema)
     return parser
+
+
+class Terminated(BaseException):
+    """SIGTERM, raised where the process is so that partial outputs are cleaned up as on Ctrl-C."""
+
+
+def _terminate(signum: int, frame: Any) -> None:
+    raise Terminated()
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit code."""
     args = build_parser().parse_args(argv)
     handler: Callable[[argparse.Namespace], int] = args.handler
+    previous = None
+    if threading.current_thread() is threading.main_thread():
+        previous = signal.signal(signal.SIGTERM, _terminate)
     try:
         return handler(args)
     except ExobenchError as error:
@@ -586,6 +650,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("exobench: interrupted; no partial output was kept", file=sys.stderr)
         return 130
+    except Terminated:
+        print("exobench: terminated; no partial output was kept", file=sys.stderr)
+        return 143
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

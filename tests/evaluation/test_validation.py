@@ -27,7 +27,7 @@ def test_random_cases_run_once_per_seed_and_the_ideal_one_once():
 
 
 def test_case_names_must_be_unique_and_folder_names():
-    with pytest.raises(ValidationError, match="repeated: a"):
+    with pytest.raises(ValidationError, match="given twice: a"):
         ValidationConfig(cases=(SensingCase(name="a"), SensingCase(name="a")))
     with pytest.raises(ValidationError):
         SensingCase(name="../up")

@@ -113,7 +113,7 @@ def test_round_trips(tmp_path: Path) -> None:
     write_trc(tmp_path / "m.trc", markers)
     back = read_trc(tmp_path / "m.trc")
     np.testing.assert_allclose(back.positions_m, positions, atol=1e-8)
-    analogs = AnalogData(("x", "y"), rng.normal(size=(200, 2)), 1000.0, ("V", "V"))
+    analogs = AnalogData(("x", "y"), 1e-3 * rng.normal(size=(200, 2)), 1000.0, ("V", "V"))
     write_c3d(tmp_path / "m.c3d", markers, analogs)
     rec = read_c3d(tmp_path / "m.c3d")
     np.testing.assert_allclose(rec.markers.positions_m, positions, atol=1e-5)

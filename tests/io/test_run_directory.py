@@ -1,9 +1,11 @@
+from pathlib import Path
+
 import pytest
 
 from exobench.errors import ConfigError, RunDirectoryError
 from exobench.experiments.stand import StandConfig
 from exobench.io.config_file import load_config
-from exobench.io.run_directory import run_directory
+from exobench.io.run_directory import MARKER, check_new_run_directory, run_directory
 from exobench.io.timeseries import read_timeseries_csv, write_timeseries_csv
 
 
@@ -24,15 +26,54 @@ def test_a_failed_run_leaves_nothing(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_an_existing_folder_is_not_overwritten_unless_asked(tmp_path):
+def test_an_existing_run_directory_is_replaced_only_when_asked(tmp_path):
     target = tmp_path / "run"
-    target.mkdir()
-    (target / "old").write_text("x")
+    with run_directory(target) as partial:
+        (partial / "old").write_text("x")
+    assert (target / MARKER).is_file()
     with pytest.raises(RunDirectoryError, match="exists"), run_directory(target):
         pass
     with run_directory(target, overwrite=True) as partial:
         (partial / "new").write_text("y")
-    assert [p.name for p in target.iterdir()] == ["new"]
+    assert sorted(p.name for p in target.iterdir()) == [MARKER, "new"]
+
+
+def test_overwrite_never_replaces_a_folder_exobench_did_not_write(tmp_path):
+    target = tmp_path / "recordings"
+    target.mkdir()
+    (target / "trial.c3d").write_text("precious")
+    with pytest.raises(RunDirectoryError, match="not one"), run_directory(target, overwrite=True):
+        pass
+    assert (target / "trial.c3d").read_text() == "precious"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["recordings"]
+
+
+def test_overwrite_never_replaces_the_current_folder_or_one_above(tmp_path, monkeypatch):
+    with run_directory(tmp_path / "run") as partial:
+        (partial / "a").write_text("x")
+    inside = tmp_path / "run" / "deeper"
+    inside.mkdir()
+    for cwd, out in ((tmp_path / "run", "."), (inside, "..")):
+        monkeypatch.chdir(cwd)
+        with pytest.raises(RunDirectoryError, match="current folder or one above"):
+            check_new_run_directory(Path(out), overwrite=True)
+    assert (tmp_path / "run" / "a").is_file()
+
+
+def test_an_output_that_holds_an_input_is_refused(tmp_path):
+    with run_directory(tmp_path / "run") as partial:
+        (partial / "session.yaml").write_text("x")
+    with pytest.raises(RunDirectoryError, match="holds the run's input"):
+        check_new_run_directory(tmp_path / "run", True, [tmp_path / "run" / "session.yaml"])
+    assert (tmp_path / "run" / "session.yaml").is_file()
+
+
+def test_a_failed_run_removes_the_parents_it_created(tmp_path):
+    target = tmp_path / "a" / "b" / "run"
+    with pytest.raises(RuntimeError), run_directory(target) as partial:
+        assert partial.parent == tmp_path / "a" / "b"
+        raise RuntimeError("boom")
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_timeseries_round_trip(tmp_path):

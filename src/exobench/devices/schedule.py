@@ -7,6 +7,7 @@ know when the operator pushed the switch).
 from __future__ import annotations
 
 import itertools
+import math
 
 from pydantic import Field, model_validator
 
@@ -80,6 +81,10 @@ def parse_schedule(text: str) -> SwitchSchedule:
             time_s = float(value)
         except ValueError:
             raise ConfigError(f"bad time in schedule item '{item}'") from None
+        if not math.isfinite(time_s):
+            raise ConfigError(
+                f"schedule time in '{item}' is not a finite number", hint="give T in seconds"
+            )
         if time_s < 0:
             raise ConfigError(f"schedule time {time_s} s is negative")
         events.append(SwitchEvent(time_s=time_s, active=state == "on"))

@@ -51,7 +51,8 @@ class SensorFallDetector:
     """Watches the IMU, the foot loads and the joint torques for a fall.
 
     Args:
-        weight_N: The robot's weight with what it carries [N].
+        weight_N: The robot's weight with what it carries [N] (0: a robot on a stand, whose
+            soles carry nothing; only its attitude and torques are watched).
         effort_limits_Nm: Each joint's torque limit [N·m].
         joint_names: The joints' names (for the reason).
         config: Thresholds.
@@ -113,7 +114,7 @@ class SensorFallDetector:
             self._fall(t, f"the IMU tilted {self.tilt_rad:.2f} rad from the vertical")
             return self.verdict
         load = sum(float(w.force_N[2]) for w in sensors.foot_wrenches.values())
-        if load < c.min_foot_load_share * self.weight_N:
+        if self.weight_N > 0.0 and load < c.min_foot_load_share * self.weight_N:
             if self._unloaded_since is None:
                 self._unloaded_since = t
             elif t - self._unloaded_since >= c.foot_load_window_s:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from exobench.control.safety_monitor import SafetyMonitorConfig
 from exobench.devices import DeviceConfig
@@ -14,7 +14,7 @@ from exobench.experiments.lift_config import (
     VectorFieldControllerConfig,
     default_lift_device,
 )
-from exobench.io.config_file import StrictConfig
+from exobench.io.config_file import StrictConfig, require_unique
 from exobench.motion.lift import LiftMotionConfig
 from exobench.motion.recorded_motion import RecordedMotionConfig
 from exobench.retarget.trial_retargeting import RetargetedTrialConfig
@@ -85,6 +85,12 @@ class EvaluationConfig(StrictConfig):
     robot: RobotConfig = RobotConfig()
     sim: SimConfig = SimConfig()
     render: bool = True
+
+    @model_validator(mode="after")
+    def _unique_conditions(self) -> EvaluationConfig:
+        # Each condition's tables go to conditions/<name>/: one name twice overwrites them.
+        require_unique([c.name for c in self.conditions], "condition names")
+        return self
 
     def run_config(self, condition: ConditionConfig) -> LiftRunConfig:
         """The step-1 scenario of a condition."""

@@ -25,7 +25,7 @@ from typing import Any
 from pydantic import Field, model_validator
 
 from exobench.evaluation.config import EvaluationConfig
-from exobench.io.config_file import StrictConfig
+from exobench.io.config_file import StrictConfig, require_unique
 from exobench.robot.inertial_error import InertialErrorConfig
 from exobench.sim.config import JointDynamics, NoiseConfig, TorqueSensingConfig
 
@@ -152,10 +152,7 @@ class ValidationConfig(StrictConfig):
 
     @model_validator(mode="after")
     def _unique_names(self) -> ValidationConfig:
-        names = [c.name for c in self.cases]
-        repeated = sorted({n for n in names if names.count(n) > 1})
-        if repeated:
-            raise ValueError(f"case names must be unique; repeated: {', '.join(repeated)}")
+        require_unique([c.name for c in self.cases], "case names")
         return self
 
     def runs(self) -> list[tuple[str, SensingCase, int]]:

@@ -20,8 +20,10 @@ class FallMonitor(Recorder):
     """
 
     def __init__(self, robot: RobotModel, config: FallDetectorConfig | None = None) -> None:
+        # A robot on a stand stands on nothing: its soles' loads say nothing of a fall.
+        weight = 0.0 if robot.fixed_base else robot.total_mass_kg * G
         self.detector = SensorFallDetector(
-            robot.total_mass_kg * G, robot.joint_effort_limits(), robot.joint_names, config
+            weight, robot.joint_effort_limits(), robot.joint_names, config
         )
 
     @property

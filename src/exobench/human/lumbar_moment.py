@@ -21,7 +21,7 @@ from exobench.human.recordings import read_ground_wrench, read_markers
 from exobench.human.session import HumanSessionConfig, TrialConfig, worn_device
 from exobench.io.marker_data import MarkerData
 from exobench.io.marker_gaps import fill_marker_gaps
-from exobench.io.opensim_table import read_opensim_table
+from exobench.io.opensim_table import read_motion
 
 FloatArray = NDArray[np.float64]
 
@@ -69,7 +69,7 @@ def _kinematics(
     human: HumanModel, trial: TrialConfig, root: Path, session: HumanSessionConfig
 ) -> tuple[JointKinematics, float | None, int, int]:
     if trial.kinematics is not None:
-        table = read_opensim_table(root / trial.kinematics)
+        table = read_motion(root / trial.kinematics)
         q = np.column_stack([table.column(name) for name in human.coordinate_names])
         kinematics = smooth_and_differentiate(table.times_s, q, session.kinematics_cutoff_hz)
         return kinematics, None, 0, 0
@@ -117,7 +117,7 @@ def opensim_moment(
     markers = None
     filled = left = 0
     if trial.kinematics is not None:
-        table = read_opensim_table(root / trial.kinematics)
+        table = read_motion(root / trial.kinematics)
     else:
         markers, filled, left = _filled_markers(trial, root, session, None)
     folder = workdir / trial.name

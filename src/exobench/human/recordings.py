@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from exobench.errors import DataFileError
 from exobench.human.dynamics import GroundWrench
 from exobench.io.analog_data import AnalogData
 from exobench.io.c3d import read_c3d
@@ -37,6 +38,15 @@ def read_ground_wrench(path: Path, times_s: NDArray[np.float64]) -> GroundWrench
     cop = np.column_stack([table.column(f"ground_force_p{a}") for a in "xyz"])
     free = np.column_stack([table.column(f"ground_torque_{a}") for a in "xyz"])
     if len(table.times_s) != len(times_s) or np.max(np.abs(table.times_s - times_s)) > 1e-6:
+        # Interpolation would hold the first or last sample over a motion the plates did not
+        # record: a misaligned plate file is refused, not clamped.
+        step = float(np.median(np.diff(table.times_s))) if table.times_s.size > 1 else 0.0
+        if times_s[0] < table.times_s[0] - step or times_s[-1] > table.times_s[-1] + step:
+            raise DataFileError(
+                f"{path}: the force plates cover {table.times_s[0]:.3f}–{table.times_s[-1]:.3f} "
+                f"s, the motion {times_s[0]:.3f}–{times_s[-1]:.3f} s",
+                hint="give the plates' file of this trial, on the motion's time base",
+            )
         force = np.column_stack([np.interp(times_s, table.times_s, c) for c in force.T])
         cop = np.column_stack([np.interp(times_s, table.times_s, c) for c in cop.T])
         free = np.column_stack([np.interp(times_s, table.times_s, c) for c in free.T])

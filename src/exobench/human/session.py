@@ -5,11 +5,11 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Literal
 
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from exobench.human.body import HumanPointMass
 from exobench.human.emg_settings import EmgSettings
-from exobench.io.config_file import StrictConfig, load_config
+from exobench.io.config_file import StrictConfig, load_config, require_unique
 
 
 class SubjectConfig(StrictConfig):
@@ -104,6 +104,12 @@ class HumanSessionConfig(StrictConfig):
     assumption2_threshold: float = Field(
         0.15, gt=0, lt=1, description="ratio mean below which the user is judged relaxed"
     )
+
+    @model_validator(mode="after")
+    def _unique_trials(self) -> HumanSessionConfig:
+        # Two trials of one name would write one result over the other.
+        require_unique([t.name for t in self.trials], "trial names")
+        return self
 
 
 def worn_device(session: HumanSessionConfig, trial: TrialConfig) -> HumanPointMass | None:

@@ -196,6 +196,40 @@ def _trial_figures(result: TrialAnalysis, own: FloatArray) -> TrialFigures:
     )
 
 
+SUSPECT_MARKER_RMS_M = 0.05
+"""Marker RMS after inverse kinematics beyond which the markers fit no body [m] (a good fit is
+1–2 cm; skin motion and placement rarely add more than a couple)."""
+
+SUSPECT_MOMENT_NM = 600.0
+"""Lumbar extension moment no person makes [N·m] (weightlifters' L5/S1 peaks are ~400 N·m)."""
+
+SUSPECT_FIT_R2 = 0.3
+"""EMG-to-torque fit below which the EMG does not explain the moment [-]."""
+
+
+def suspect_inputs(figures: dict[str, TrialFigures], fit_r2: float) -> list[str]:
+    """What in the results says the input is nonsense (wrong units, wrong files), in words."""
+    found = []
+    for name, entry in figures.items():
+        if entry.marker_rms_m is not None and not entry.marker_rms_m <= SUSPECT_MARKER_RMS_M:
+            found.append(
+                f"trial {name}: marker RMS {100 * entry.marker_rms_m:.3g} cm after inverse "
+                f"kinematics (a body fits within {100 * SUSPECT_MARKER_RMS_M:g} cm; are the "
+                "marker units right?)"
+            )
+        if not abs(entry.tau_dyn_peak_Nm) <= SUSPECT_MOMENT_NM:
+            found.append(
+                f"trial {name}: lumbar moment {entry.tau_dyn_peak_Nm:.4g} N·m, beyond what a body "
+                f"makes ({SUSPECT_MOMENT_NM:g} N·m; are the units, the load or the angles right?)"
+            )
+    if not fit_r2 >= SUSPECT_FIT_R2:
+        found.append(
+            f"the EMG explains the lumbar moment with R² = {fit_r2:.2f} (< {SUSPECT_FIT_R2:g}; are "
+            "the EMG channels and their units right?)"
+        )
+    return found
+
+
 def summarize_strategy(
     session: HumanSessionConfig,
     backend: str,
@@ -243,6 +277,13 @@ def summarize_strategy(
         else "still makes a large part of the lumbar torque"
     )
     with_device = any(result.config.device for result in trials.values())
+    suspect = suspect_inputs(figures, fit.r2)
+    if suspect:
+        verdict = "the input is suspect, no conclusion drawn: " + "; ".join(suspect)
+    elif not with_device:
+        verdict = "no trial with the device"
+    else:
+        verdict = f"the user {judged}: largest ratio mean {worst:.3f} vs threshold {threshold:.2f}"
     return HumanSummary(
         inverse_dynamics=backend,
         channels=tuple(channels),
@@ -254,10 +295,6 @@ def summarize_strategy(
         per_load=per_load,
         trials=figures,
         assumption2_threshold=threshold,
-        assumption2_holds=with_device and bool(worst <= threshold),
-        assumption2_verdict=(
-            "no trial with the device"
-            if not with_device
-            else f"the user {judged}: largest ratio mean {worst:.3f} vs threshold {threshold:.2f}"
-        ),
+        assumption2_holds=with_device and not suspect and bool(worst <= threshold),
+        assumption2_verdict=verdict,
     )

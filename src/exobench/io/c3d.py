@@ -13,6 +13,7 @@ from exobench.errors import DataFileError
 from exobench.io.analog_data import AnalogData, unit_to_si
 from exobench.io.force_plate import ForcePlateData
 from exobench.io.marker_data import MarkerData
+from exobench.io.plausibility import check_finite_or_missing, check_marker_extent
 
 # POINT groups that hold model outputs (joint angles, forces, ...) rather than positions.
 _MODEL_OUTPUT_GROUPS = ("ANGLES", "FORCES", "MOMENTS", "POWERS")
@@ -72,6 +73,47 @@ def _parameter(group: dict[str, Any], key: str, default: Any) -> Any:
     return group[key]["value"] if key in group else default
 
 
+def check_c3d_size(path: Path) -> None:
+    """The file holds as many frames as its own header declares (before ezc3d reads it).
+
+    ezc3d reads a cut file up to where it ends and adjusts the header it returns to match, so the
+    declaration is read from the file's first block: the first and last frame (words 4–5), the
+    points and analog samples per frame (words 2–3), the scale factor whose sign gives the
+    storage (word 7–8: negative for 4-byte floats, else 2-byte integers) and the first data block
+    (word 9), in the byte order the parameter section names (84 Intel, 86 MIPS; 85, DEC, is left
+    to ezc3d).
+
+    Raises:
+        DataFileError: If the file ends before its last declared frame.
+    """
+    import struct
+
+    data = path.read_bytes()
+    if len(data) < 512 or data[1] != 0x50:
+        return  # not C3D: ezc3d says so
+    parameters = (data[0] - 1) * 512
+    if parameters + 4 > len(data):
+        raise DataFileError(f"{path} ends before its parameter section", hint="the file is cut")
+    order = {84: "<", 86: ">"}.get(data[parameters + 3])
+    if order is None:
+        return
+    points, analogs, first, last = struct.unpack(f"{order}4H", data[2:10])
+    scale = struct.unpack(f"{order}f", data[12:16])[0]
+    start = struct.unpack(f"{order}H", data[16:18])[0]
+    frames = last - first + 1
+    if frames <= 0 or start == 0 or not np.isfinite(scale):
+        return
+    width = 4 if scale < 0 else 2
+    needed = (start - 1) * 512 + frames * (4 * points + analogs) * width
+    if len(data) < needed:
+        present = max((len(data) - (start - 1) * 512) // max((4 * points + analogs) * width, 1), 0)
+        raise DataFileError(
+            f"{path} holds about {present} of the {frames} frames its header declares "
+            f"({len(data)} of {needed} bytes)",
+            hint="the file is truncated; copy or export it again",
+        )
+
+
 def read_c3d(path: Path | str) -> C3dRecording:
     """Read a C3D file.
 
@@ -91,6 +133,7 @@ def read_c3d(path: Path | str) -> C3dRecording:
     path = Path(path)
     if not path.is_file():
         raise DataFileError(f"C3D file {path} does not exist", hint="check the path")
+    check_c3d_size(path)
     try:
         c3d = ezc3d.c3d(str(path), extract_forceplat_data=True)
     except Exception as exc:  # ezc3d raises bare RuntimeError/IOError on broken files
@@ -107,9 +150,23 @@ def read_c3d(path: Path | str) -> C3dRecording:
     points = np.asarray(data["points"], dtype=float)
     n_points, n_frames = points.shape[1], points.shape[2]
     labels = _labels(point_group, n_points, "point")
-    if n_frames == 0 and header["points"]["last_frame"] > header["points"]["first_frame"]:
-        raise DataFileError(f"{path} declares frames but holds none", hint="the file is truncated")
-    scale = unit_to_si(_text(_parameter(point_group, "UNITS", ["mm"])[0]))[0]
+    declared = int(header["points"]["last_frame"]) - int(header["points"]["first_frame"]) + 1
+    if n_frames < declared:
+        raise DataFileError(
+            f"{path} holds {n_frames} of the {declared} frames its header declares",
+            hint="the file is truncated; copy or export it again",
+        )
+    point_unit = _text(_parameter(point_group, "UNITS", ["mm"])[0])
+    scale, si_unit = unit_to_si(point_unit)
+    if n_points and si_unit != "m":
+        raise DataFileError(
+            f"{path}: POINT:UNITS '{point_unit}' is not a length unit",
+            hint="the parameter section is garbled, or the file is not a marker recording",
+        )
+    if n_points and not point_rate > 0:
+        raise DataFileError(
+            f"{path}: the point rate is {point_rate} Hz", hint="the header is garbled"
+        )
     positions = np.transpose(points[:3], (2, 1, 0)) * scale
     residuals = data.get("meta_points", {}).get("residuals")
     if residuals is not None and np.size(residuals):
@@ -131,6 +188,8 @@ def read_c3d(path: Path | str) -> C3dRecording:
         for name in _parameter(point_group, group_name, []):
             output_units[_text(name)] = unit
     marker_columns = [i for i, name in enumerate(labels) if name not in model_names]
+    check_finite_or_missing(path, positions[:, marker_columns, :], "the marker data")
+    check_marker_extent(path, positions[:, marker_columns, :], point_unit)
     first_frame = int(header["points"]["first_frame"])
     first_time = first_frame / point_rate if point_rate > 0 else 0.0
     markers = MarkerData(

@@ -1,7 +1,9 @@
 """Typed configuration: a strict pydantic base and a YAML loader raising `ConfigError`.
 
 Every experiment is a YAML file validated into a frozen config object. Unknown keys are errors,
-so that a misspelt option never silently falls back to a default.
+so that a misspelt option never silently falls back to a default; so are infinite and NaN
+numbers (``.inf`` and ``.nan`` are valid YAML floats, and would become ``nan ± nan`` figures),
+keys given twice (YAML takes the last silently), and files that are not UTF-8.
 """
 
 from __future__ import annotations
@@ -18,9 +20,45 @@ ConfigT = TypeVar("ConfigT", bound="StrictConfig")
 
 
 class StrictConfig(BaseModel):
-    """Base of every config object: immutable, unknown keys rejected."""
+    """Base of every config object: immutable, unknown keys and non-finite numbers rejected."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+def require_unique(names: list[str], what: str) -> None:
+    """Raise `ValueError` (a validation error inside a model) if a name repeats.
+
+    Args:
+        names: The names, e.g. of a config's trials or conditions.
+        what: What they name, for the message ("trial names").
+    """
+    repeated = sorted({n for n in names if names.count(n) > 1})
+    if repeated:
+        raise ValueError(f"{what} must be unique; given twice: {', '.join(repeated)}")
+
+
+class _DuplicateKeyError(Exception):
+    """A mapping of a YAML file gives one key twice."""
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """A safe YAML loader for which a key given twice in one mapping is an error."""
+
+
+def _construct_unique_mapping(loader: _UniqueKeyLoader, node: yaml.MappingNode) -> Any:
+    seen: dict[Any, int] = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=True)
+        if key in seen:
+            line = key_node.start_mark.line + 1
+            raise _DuplicateKeyError(f"key '{key}' is given twice (lines {seen[key]} and {line})")
+        seen[key] = key_node.start_mark.line + 1
+    return loader.construct_mapping(node, deep=True)
+
+
+_UniqueKeyLoader.add_constructor(
+    yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_unique_mapping
+)
 
 
 def format_validation_error(error: ValidationError, source: str) -> str:
@@ -78,10 +116,20 @@ def load_yaml_mapping(path: Path) -> dict[str, Any]:
     Raises:
         ConfigError: If the file is missing, is not valid YAML or is not a mapping.
     """
+    if path.is_dir():
+        raise ConfigError(f"{path} is a folder, not a config file", hint="give the YAML file")
     if not path.is_file():
         raise ConfigError(f"config file not found: {path}", hint="check the path")
     try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as error:
+        raise ConfigError(
+            f"{path}: not UTF-8 text (byte {error.start})", hint="save the file as UTF-8"
+        ) from None
+    try:
+        data = yaml.load(text, Loader=_UniqueKeyLoader)
+    except _DuplicateKeyError as error:
+        raise ConfigError(f"{path}: {error}", hint="keep one of them") from None
     except yaml.YAMLError as error:
         raise ConfigError(f"{path}: not valid YAML: {error}".splitlines()[0]) from None
     if data is None:

@@ -11,6 +11,9 @@ from exobench.errors import DataFileError
 from exobench.io.analog_data import AnalogData, unit_to_si
 from exobench.io.text_rows import numeric_row
 
+MAX_EMG_V = 1.0
+"""Largest EMG reading taken as volts: ±10 mV at the skin, ×100 amplified at most [V]."""
+
 _UNIT = re.compile(r"^(?P<name>.*?)\s*[\[(](?P<unit>[^\])]+)[\])]\s*$")
 
 
@@ -45,6 +48,13 @@ def read_emg_csv(path: Path | str, time_column: str = "time") -> AnalogData:
             continue
         rows.append(numeric_row(path, number, line.split(","), len(header), len(lines)))
     table = np.asarray(rows)
+    bad = ~np.isfinite(table)
+    if bad.any():
+        row, column = (int(v) for v in np.argwhere(bad)[0])
+        raise DataFileError(
+            f"{path}: row {row + 2}, column '{header[column]}' is {table[row, column]}",
+            hint="EMG needs a number in every cell: fill or cut the gap",
+        )
     times = table[:, time_index]
     steps = np.diff(times)
     step = float(np.median(steps))
@@ -61,11 +71,26 @@ def read_emg_csv(path: Path | str, time_column: str = "time") -> AnalogData:
         match = _UNIT.match(cell)
         name, unit = (match["name"], match["unit"]) if match else (cell, "V")
         factor, si_unit = unit_to_si(unit)
+        if si_unit != "V":
+            raise DataFileError(
+                f"{path}: channel '{name}' is in '{unit}', not a voltage",
+                hint="give EMG in V, mV or µV (in brackets after the name), or nothing for V",
+            )
         names.append(name)
         units.append(si_unit)
         factors.append(factor)
     channels = [c for c in range(len(header)) if c != time_index]
     values = table[:, channels] * np.asarray(factors)[None, :]
+    # Surface EMG stays within ±10 mV at the electrodes (±1 V after a ×100 amplifier at most);
+    # volts beyond that are millivolts (or amplified data) read as volts.
+    peak = float(np.max(np.abs(values))) if values.size else 0.0
+    if peak > MAX_EMG_V:
+        channel = names[int(np.argmax(np.max(np.abs(values), axis=0)))]
+        raise DataFileError(
+            f"{path}: channel '{channel}' reaches {peak:.3g} V, beyond any surface EMG "
+            f"({MAX_EMG_V:g} V)",
+            hint="the values are likely in mV: write the unit after the name, 'name [mV]'",
+        )
     return AnalogData(tuple(names), values, 1.0 / step, tuple(units), float(times[0]))
 
 

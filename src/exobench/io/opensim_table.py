@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from exobench.errors import ChannelNotFoundError, DataFileError, format_choices
+from exobench.io.plausibility import check_angle_range, check_finite_or_missing, check_time_column
 from exobench.io.text_rows import numeric_row
 from exobench.io.warnings import DataFileWarning
 
@@ -122,13 +123,35 @@ def read_opensim_table(path: Path | str) -> OpenSimTable:
             DataFileWarning,
             stacklevel=2,
         )
+    check_finite_or_missing(path, table, "the table")
+    check_time_column(path, table[:, 0], None)
     values = table[:, 1:]
     names = tuple(columns[1:])
-    if header.get("inDegrees", "no").lower() == "yes":
-        angular = np.array([not is_translation(c) for c in names])
+    degrees = header.get("inDegrees")
+    if degrees is not None and degrees.lower() not in ("yes", "no"):
+        raise DataFileError(
+            f"{path}: inDegrees={degrees} is neither yes nor no", hint="write inDegrees=yes or no"
+        )
+    angular = np.array([not is_translation(c) for c in names], dtype=bool)
+    if (degrees or "no").lower() == "yes":
         values = values.copy()
         values[:, angular] = np.deg2rad(values[:, angular])
     return OpenSimTable(name, names, table[:, 0], values, header)
+
+
+def read_motion(path: Path | str) -> OpenSimTable:
+    """Read an OpenSim motion (`.mot` of coordinates) and check its angles are radians now.
+
+    Raises:
+        DataFileError: As `read_opensim_table`, or an angle past a full turn (degrees in a file
+            that says ``inDegrees=no``).
+    """
+    table = read_opensim_table(path)
+    angular = [i for i, c in enumerate(table.columns) if not is_translation(c)]
+    check_angle_range(
+        Path(path), tuple(table.columns[i] for i in angular), table.values[:, angular]
+    )
+    return table
 
 
 def write_opensim_table(

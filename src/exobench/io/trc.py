@@ -10,6 +10,7 @@ import numpy as np
 from exobench.errors import DataFileError
 from exobench.io.analog_data import unit_to_si
 from exobench.io.marker_data import MarkerData
+from exobench.io.plausibility import check_finite_or_missing, check_marker_extent, check_time_column
 from exobench.io.text_rows import numeric_row
 from exobench.io.warnings import DataFileWarning
 
@@ -55,7 +56,12 @@ def read_trc(path: Path | str) -> MarkerData:
             f"{path}: the header declares {n_markers} markers but names {len(names)}",
             hint="the file is garbled; export it again",
         )
-    scale = unit_to_si(units)[0]
+    scale, si_unit = unit_to_si(units)
+    if si_unit != "m":
+        raise DataFileError(
+            f"{path}: the TRC header's Units '{units}' is not a length unit",
+            hint="give Units as mm, cm or m",
+        )
     expected = 2 + 3 * n_markers
     rows = []
     for number, line in enumerate(lines[5:], start=6):
@@ -77,7 +83,10 @@ def read_trc(path: Path | str) -> MarkerData:
             stacklevel=2,
         )
     # Columns: frame number, time, then x, y, z of each marker.
+    check_finite_or_missing(path, table, "the marker table")
+    check_time_column(path, table[:, 1], rate)
     positions = table[:, 2:].reshape(len(rows), n_markers, 3) * scale
+    check_marker_extent(path, positions, units)
     first_time = float(table[0, 1]) if np.isfinite(table[0, 1]) else 0.0
     return MarkerData(tuple(names), positions, rate, first_time, declared)
 

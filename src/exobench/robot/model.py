@@ -262,6 +262,50 @@ def fit_sole(mesh: LinkMesh) -> tuple[tuple[float, float, float], tuple[float, f
     return (float(center[0]), float(center[1]), float(center[2])), (float(half[0]), float(half[1]))
 
 
+def check_physical_parameters(model: pin.Model, urdf_path: Path, first_joint: int) -> None:
+    """Refuse a URDF whose masses, inertias or joint limits cannot be a robot's.
+
+    Pinocchio loads a negative or NaN mass, or a lower limit above the upper, without a word, and
+    the robot then weighs nothing or every posture is out of range.
+
+    Raises:
+        RobotModelError: Naming the link or joint and what is wrong.
+    """
+    for i in range(1, model.njoints):
+        inertia = model.inertias[i]
+        body = model.names[i]
+        if not np.isfinite(inertia.mass) or inertia.mass < 0.0:
+            raise RobotModelError(
+                f"{urdf_path}: the links on joint '{body}' have mass {inertia.mass}",
+                hint="every link's <mass value> must be a finite number ≥ 0 [kg]",
+            )
+        rotational = np.asarray(inertia.inertia)
+        if not np.all(np.isfinite(rotational)) or np.linalg.eigvalsh(rotational).min() < -1e-9:
+            raise RobotModelError(
+                f"{urdf_path}: the links on joint '{body}' have an inertia that is not "
+                "positive semi-definite or not finite",
+                hint="check the links' <inertia> (ixx, iyy, izz ≥ 0, triangle inequalities)",
+            )
+    if sum(model.inertias[i].mass for i in range(1, model.njoints)) <= 0.0:
+        raise RobotModelError(f"{urdf_path}: the robot has no mass", hint="give its links masses")
+    lower, upper = model.lowerPositionLimit, model.upperPositionLimit
+    for i in range(first_joint, model.njoints):
+        q = model.joints[i].idx_q
+        v = model.joints[i].idx_v
+        name = model.names[i]
+        if np.isnan(lower[q]) or np.isnan(upper[q]) or lower[q] > upper[q]:
+            raise RobotModelError(
+                f"{urdf_path}: joint '{name}' has limits lower {lower[q]} > upper {upper[q]}",
+                hint="give <limit lower=... upper=...> with lower ≤ upper",
+            )
+        effort = model.effortLimit[v]
+        if not np.isfinite(effort) or effort < 0.0:
+            raise RobotModelError(
+                f"{urdf_path}: joint '{name}' has effort limit {effort}",
+                hint="give <limit effort=...> as a finite number ≥ 0 [N·m]",
+            )
+
+
 def load_robot_model(
     description: RobotDescription | None = None,
     *,
@@ -304,6 +348,7 @@ def load_robot_model(
                 f"joint '{model.names[i]}' has {model.joints[i].nq} position coordinates",
                 hint="only revolute and prismatic joints are supported",
             )
+    check_physical_parameters(model, urdf_path, first)
 
     for group, names in description.joint_groups.items():
         for name in names:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
@@ -90,7 +91,42 @@ def parse_urdf(path: Path) -> ET.Element:
         raise RobotModelError(f"{path} is not valid XML: {error}") from None
     if root.tag != "robot":
         raise RobotModelError(f"{path} is not a URDF: its root element is <{root.tag}>")
+    _check_numbers(root, path)
     return root
+
+
+_NUMBERS = {
+    "mass": ("value",),
+    "inertia": ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"),
+    "limit": ("lower", "upper", "effort", "velocity"),
+}
+"""The URDF elements whose attributes must be finite numbers (where they are given)."""
+
+
+def _check_numbers(root: ET.Element, path: Path) -> None:
+    """Every link's mass and inertia and every joint's limits are finite numbers.
+
+    Checked before Pinocchio reads the file: its parser prints errors of its own for a ``nan``
+    and then loads the link without its mass.
+    """
+    for owner in ("link", "joint"):
+        for element in root.iter(owner):
+            name = element.get("name", "?")
+            for tag, attributes in _NUMBERS.items():
+                for child in element.iter(tag):
+                    for attribute in attributes:
+                        text = child.get(attribute)
+                        if text is None:
+                            continue
+                        try:
+                            value = float(text)
+                        except ValueError:
+                            value = math.nan
+                        if not math.isfinite(value):
+                            raise RobotModelError(
+                                f"{path}: {owner} '{name}' has <{tag} {attribute}=\"{text}\">",
+                                hint=f"give {tag} {attribute} as a finite number",
+                            )
 
 
 def resolve_mesh_uri(uri: str, urdf_path: Path, package_dirs: dict[str, Path]) -> Path:

@@ -103,7 +103,7 @@ class NoiseConfig(StrictConfig):
         accelerometer_m_s2: Base accelerometer noise [m/s²].
     """
 
-    seed: int = 0
+    seed: int = Field(default=0, ge=0)
     encoder_rad: float = Field(default=0.0, ge=0)
     joint_velocity_rad_s: float = Field(default=0.0, ge=0)
     joint_torque_Nm: float = Field(default=0.0, ge=0)

@@ -230,6 +230,10 @@ def _add_soles(spec: mujoco.MjSpec, robot: RobotModel, config: SimConfig) -> Non
             objtype=mujoco.mjtObj.mjOBJ_SITE,
             objname=f"{side}_ft_site",
         )
+    if config.fixed_base and len(robot.soles) == 2:
+        # A robot on a stand touches nothing (a calibration sweeps its legs freely); its soles'
+        # boxes, the only robot geoms with contact, must not meet each other either.
+        spec.add_exclude(bodyname1="right_sole_plate", bodyname2="left_sole_plate")
 
 
 def _add_point_masses(spec: mujoco.MjSpec, robot: RobotModel) -> None:

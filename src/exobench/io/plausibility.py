@@ -1,0 +1,142 @@
+"""Plausibility gates between reading a recording and using it: metadata checked against data.
+
+A file's header can lie: a TRC recorded in millimetres says ``m``, a ``DataRate`` disagrees with
+the Time column, a motion in degrees says ``inDegrees=no``. Read at face value, such a file
+still yields numbers (marker errors of hundreds of metres, moments of thousands of N·m) and a
+confident verdict. These checks compare what the header says with what the numbers imply and
+refuse the file, naming it, the contradiction and the likely cause.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from exobench.errors import DataFileError
+
+FloatArray = NDArray[np.float64]
+
+RATE_TOLERANCE = 0.02
+"""Largest relative gap between a declared rate and the time column's [-]."""
+
+BODY_EXTENT_M = (0.1, 4.0)
+"""Range of a person's marker spread in one frame (bounding-box diagonal), typically [m]."""
+
+FRAME_EXTENT_M = (0.02, 20.0)
+"""Range no single frame's spread leaves: markers a body apart, inside a laboratory [m]."""
+
+ANGLE_LIMIT_RAD = 2.0 * np.pi
+"""No body coordinate in radians goes past a full turn; past it, the values are degrees."""
+
+
+def check_time_column(path: Path, times_s: FloatArray, declared_rate_hz: float | None) -> None:
+    """The time column increases, and its step matches the declared rate.
+
+    Raises:
+        DataFileError: If time goes backwards or stalls, or the rates disagree.
+    """
+    times = np.asarray(times_s, dtype=float)
+    finite = times[np.isfinite(times)]
+    if finite.size < 2:
+        return
+    steps = np.diff(finite)
+    if np.any(steps <= 0):
+        row = int(np.flatnonzero(steps <= 0)[0]) + 2
+        raise DataFileError(
+            f"{path}: time does not increase (at sample {row}: {finite[row - 2]:g} s then "
+            f"{finite[row - 1]:g} s)",
+            hint="the rows are out of order or repeated; export the recording again",
+        )
+    if declared_rate_hz is None:
+        return
+    measured = 1.0 / float(np.median(steps))
+    if abs(measured - declared_rate_hz) > RATE_TOLERANCE * declared_rate_hz:
+        raise DataFileError(
+            f"{path}: the header's rate is {declared_rate_hz:g} Hz but the time column steps "
+            f"at {measured:.4g} Hz",
+            hint="fix the header's rate (or the time column) so that they agree",
+        )
+
+
+def check_finite_or_missing(path: Path, values: FloatArray, what: str) -> None:
+    """No infinite value (NaN is a missing sample, allowed).
+
+    Raises:
+        DataFileError: Naming the first infinite cell's sample.
+    """
+    bad = np.isinf(np.asarray(values, dtype=float))
+    if bad.any():
+        sample = int(np.argwhere(bad)[0][0]) + 1
+        raise DataFileError(
+            f"{path}: {what} has an infinite value at sample {sample}",
+            hint="remove or fill the sample",
+        )
+
+
+def check_marker_extent(path: Path, positions_m: FloatArray, units: str) -> None:
+    """The markers of a frame spread over a body's size, in the units the header declares.
+
+    The spread is each frame's bounding-box diagonal over the markers it sees, its median over
+    the frames with at least three markers.
+
+    Raises:
+        DataFileError: If the spread is no body's: the likely unit named.
+    """
+    positions = np.asarray(positions_m, dtype=float)
+    seen = np.isfinite(positions).all(axis=2)
+    spreads, frames = [], []
+    for frame in range(positions.shape[0]):
+        points = positions[frame, seen[frame]]
+        if points.shape[0] >= 3:
+            spreads.append(float(np.linalg.norm(points.max(axis=0) - points.min(axis=0))))
+            frames.append(frame)
+    if not spreads:
+        return
+    values = np.asarray(spreads)
+    spread = float(np.median(values))
+    low, high = BODY_EXTENT_M
+    if spread > high:
+        raise DataFileError(
+            f"{path}: read in '{units}', the markers spread over {spread:.3g} m, no body's size "
+            f"({low:g}–{high:g} m)",
+            hint=f"the data are likely in millimetres ({spread / 1000:.2f} m): fix the Units",
+        )
+    if spread < low:
+        raise DataFileError(
+            f"{path}: read in '{units}', the markers spread over {spread:.3g} m, no body's size "
+            f"({low:g}–{high:g} m)",
+            hint=f"the data are likely in metres ({spread * 1000:.2f} m): fix the Units",
+        )
+    least, most = FRAME_EXTENT_M
+    wrong = np.flatnonzero((values < least) | (values > most))
+    if wrong.size:
+        raise DataFileError(
+            f"{path}: {wrong.size} frames have markers {values[wrong[0]]:.3g} m apart (the first "
+            f"of them is frame {frames[int(wrong[0])] + 1}), which no body in a laboratory is",
+            hint="the data section is corrupted; export the recording again",
+        )
+
+
+def check_angle_range(path: Path, names: tuple[str, ...], values: FloatArray) -> None:
+    """Angles in radians stay within a full turn (else they are degrees read as radians).
+
+    Args:
+        path: The file (for the message).
+        names: The angular columns' names.
+        values: (samples x columns) those columns, in radians.
+
+    Raises:
+        DataFileError: Naming the column and its largest value.
+    """
+    values = np.asarray(values, dtype=float)
+    if values.size == 0:
+        return
+    peaks = np.nanmax(np.abs(values), axis=0)
+    worst = int(np.argmax(peaks))
+    if peaks[worst] > ANGLE_LIMIT_RAD:
+        raise DataFileError(
+            f"{path}: angle '{names[worst]}' reaches {peaks[worst]:.4g} rad, past a full turn",
+            hint="the angles are likely in degrees: set inDegrees=yes in the header",
+        )

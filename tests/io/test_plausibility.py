@@ -1,0 +1,147 @@
+"""Headers checked against data: units, rates, angle units, truncation (issue 14, classes 2–3)."""
+
+import numpy as np
+import pytest
+
+from exobench.errors import DataFileError
+from exobench.io.c3d import read_c3d, write_c3d
+from exobench.io.marker_data import MarkerData
+from exobench.io.opensim_table import read_motion, read_opensim_table, write_opensim_table
+from exobench.io.trc import read_trc, write_trc
+
+
+def _body(frames=200, rate=100.0):
+    """Ten markers on a 1.7 m body, swaying."""
+    rng = np.random.default_rng(1)
+    base = rng.uniform([-0.2, -0.2, 0.0], [0.2, 0.2, 1.7], size=(10, 3))
+    sway = 0.05 * np.sin(np.linspace(0, 4, frames))[:, None, None]
+    return MarkerData(tuple(f"M{i}" for i in range(10)), base[None] + sway, rate)
+
+
+def _edit(path, old, new, count=1):
+    text = path.read_text()
+    assert old in text
+    path.write_text(text.replace(old, new, count))
+
+
+def test_a_good_trc_reads(tmp_path):
+    write_trc(tmp_path / "ok.trc", _body())
+    assert read_trc(tmp_path / "ok.trc").positions_m.shape == (200, 10, 3)
+
+
+def test_millimetres_labelled_metres_are_refused_and_the_unit_named(tmp_path):
+    path = tmp_path / "mm_as_m.trc"
+    write_trc(path, _body())
+    _edit(path, "\tmm\t", "\tm\t")
+    with pytest.raises(DataFileError, match=r"mm_as_m\.trc.*spread over .* m, no body's") as err:
+        read_trc(path)
+    assert "millimetres" in err.value.hint
+
+
+def test_metres_labelled_millimetres_are_refused(tmp_path):
+    body = _body()
+    path = tmp_path / "m_as_mm.trc"
+    write_trc(path, MarkerData(body.names, body.positions_m / 1000.0, body.rate_hz))
+    with pytest.raises(DataFileError, match="no body's size") as err:
+        read_trc(path)
+    assert "metres" in err.value.hint
+
+
+def test_an_unknown_unit_is_refused(tmp_path):
+    path = tmp_path / "furlong.trc"
+    write_trc(path, _body())
+    _edit(path, "\tmm\t", "\tfurlong\t")
+    with pytest.raises(DataFileError, match="'furlong' is not a length unit"):
+        read_trc(path)
+
+
+def test_a_rate_that_contradicts_the_time_column_is_refused(tmp_path):
+    path = tmp_path / "rate.trc"
+    write_trc(path, _body())
+    _edit(path, "100\t100\t200", "250\t250\t200")
+    with pytest.raises(DataFileError, match="250 Hz but the time column steps at 100 Hz"):
+        read_trc(path)
+
+
+def test_an_infinite_cell_and_time_going_back_are_refused(tmp_path):
+    path = tmp_path / "inf.trc"
+    write_trc(path, _body())
+    lines = path.read_text().splitlines()
+    cells = lines[10].split("\t")
+    cells[4] = "inf"
+    lines[10] = "\t".join(cells)
+    path.write_text("\n".join(lines) + "\n")
+    with pytest.raises(DataFileError, match="infinite value at sample 5"):
+        read_trc(path)
+    back = tmp_path / "back.trc"
+    write_trc(back, _body())
+    lines = back.read_text().splitlines()
+    lines[20], lines[21] = lines[21], lines[20]
+    back.write_text("\n".join(lines) + "\n")
+    with pytest.raises(DataFileError, match="time does not increase"):
+        read_trc(back)
+
+
+def test_degrees_in_a_motion_that_says_radians_are_refused(tmp_path):
+    times = np.arange(100) / 100.0
+    angles = np.column_stack([40.0 * np.sin(times), 10.0 * times])  # degrees
+    path = tmp_path / "ik.mot"
+    write_opensim_table(path, "ik", ["hip_flexion_r", "pelvis_tx"], times, angles, in_degrees=False)
+    with pytest.raises(DataFileError, match=r"'hip_flexion_r' reaches .* past a full turn") as err:
+        read_motion(path)
+    assert "inDegrees=yes" in err.value.hint
+    write_opensim_table(path, "ik", ["hip_flexion_r", "pelvis_tx"], times, np.deg2rad(angles))
+    assert read_motion(path).values.shape == (100, 2)
+    _edit(path, "inDegrees=no", "inDegrees=maybe")
+    with pytest.raises(DataFileError, match="inDegrees=maybe is neither"):
+        read_opensim_table(path)
+
+
+def test_a_truncated_c3d_is_refused_with_its_name(tmp_path):
+    path = tmp_path / "whole.c3d"
+    write_c3d(path, _body(frames=500))
+    assert read_c3d(path).markers.positions_m.shape[0] == 500
+    data = path.read_bytes()
+    half = tmp_path / "half.c3d"
+    half.write_bytes(data[: len(data) // 2])
+    with pytest.raises(DataFileError, match=r"half\.c3d") as err:
+        read_c3d(half)
+    assert "truncated" in str(err.value) + (err.value.hint or "")
+
+
+def test_a_c3d_with_garbled_data_bytes_is_refused(tmp_path):
+    path = tmp_path / "whole.c3d"
+    write_c3d(path, _body(frames=300))
+    data = bytearray(path.read_bytes())
+    # Byte-swap the last quarter of the point data: float32s become huge or tiny nonsense.
+    start = len(data) * 3 // 4
+    for i in range(start, len(data) - 4, 4):
+        data[i : i + 4] = data[i : i + 4][::-1]
+    garbled = tmp_path / "garbled.c3d"
+    garbled.write_bytes(bytes(data))
+    with pytest.raises(DataFileError, match=r"garbled\.c3d"):
+        read_c3d(garbled)
+
+
+def test_emg_in_an_unknown_unit_or_with_gaps_or_in_millivolts_read_as_volts(tmp_path):
+    from exobench.io.emg_csv import read_emg_csv
+
+    times = np.arange(200) / 1000.0
+    signal = 1e-4 * np.sin(2 * np.pi * 50 * times)
+
+    def write(name, header, values):
+        path = tmp_path / name
+        rows = "\n".join(f"{t:.6f},{v}" for t, v in zip(times, values, strict=True))
+        path.write_text(f"time,{header}\n{rows}\n")
+        return path
+
+    assert read_emg_csv(write("ok.csv", "ES [mV]", 1000 * signal)).values.max() < 1e-3
+    with pytest.raises(DataFileError, match="'ES' is in 'furlong', not a voltage"):
+        read_emg_csv(write("unit.csv", "ES [furlong]", signal))
+    gap = [str(v) for v in signal]
+    gap[57] = "nan"
+    with pytest.raises(DataFileError, match="row 59, column 'ES' is nan"):
+        read_emg_csv(write("gap.csv", "ES", gap))
+    with pytest.raises(DataFileError, match="reaches 5 V, beyond any surface EMG") as err:
+        read_emg_csv(write("mv.csv", "ES", 5.0 * np.sign(signal + 1e-12)))
+    assert "mV" in err.value.hint

@@ -99,3 +99,55 @@ def test_opensim_backend_without_opensim(session: Path, tmp_path: Path, monkeypa
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "OpenSim is not installed" in err[0] and "[opensim]" in err[0]
     assert not out.exists()
+
+
+def test_clipped_emg_stops_the_analysis_unless_downgraded(session: Path, tmp_path: Path, capsys):
+    import numpy as np
+
+    data = yaml.safe_load((session / "session.yaml").read_text())
+    trial = data["trials"][0]
+    source = session / trial["emg"]
+    lines = source.read_text().splitlines()
+    header, rows = lines[0], [line.split(",") for line in lines[1:]]
+    values = np.array([[float(c) for c in row] for row in rows])
+    rail = 0.3 * np.abs(values[:, 1]).max()
+    values[:, 1] = np.clip(values[:, 1], -rail, rail)  # the amplifier saturates
+    clipped = tmp_path / "clipped_emg.csv"
+    clipped.write_text(header + "\n" + "\n".join(",".join(f"{v:.9g}" for v in r) for r in values))
+    path = _edited(session, tmp_path, lambda d: d["trials"][0].update(emg="clipped_emg.csv"))
+    out = tmp_path / "D"
+    assert main(["human", "analyze", str(path), "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "EMG clipped, saturated or dead" in err and trial["name"] in err and err.count("\n") == 1
+    assert not out.exists()
+    (tmp_path / "warn").mkdir()
+    warned = _edited(
+        session,
+        tmp_path / "warn",
+        lambda d: (
+            d["trials"][0].update(emg=str(clipped)),
+            d["emg"].setdefault("settings", {}).update(bad_channels="warn"),
+        ),
+    )
+    assert main(["human", "analyze", str(warned), "--out", str(out), "--quiet"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["trials"][trial["name"]]["emg_clipped_channels"]
+
+
+def test_a_garbled_truth_or_a_missing_file_is_found_before_any_work(
+    session: Path, tmp_path: Path, capsys
+):
+    (tmp_path / "a").mkdir()
+    garbled = tmp_path / "a" / "truth_bad.json"
+    garbled.write_text('{"gains_Nm_per_V": {}, "trials": {')
+    path = _edited(session, tmp_path / "a", lambda d: d.update(truth=str(garbled)))
+    assert main(["human", "analyze", str(path), "--out", str(tmp_path / "D"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "truth file" in err and "not JSON" in err and err.count("\n") == 1
+    (tmp_path / "b").mkdir()
+    last = yaml.safe_load((session / "session.yaml").read_text())["trials"][-1]["name"]
+    path = _edited(session, tmp_path / "b", lambda d: d["trials"][-1].update(emg="gone.csv"))
+    assert main(["human", "analyze", str(path), "--out", str(tmp_path / "D"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert f"trial {last}'s EMG file" in err and "gone.csv" in err and "does not exist" in err
+    assert not (tmp_path / "D").exists()

@@ -145,3 +145,26 @@ def test_emg_in_an_unknown_unit_or_with_gaps_or_in_millivolts_read_as_volts(tmp_
     with pytest.raises(DataFileError, match="reaches 5 V, beyond any surface EMG") as err:
         read_emg_csv(write("mv.csv", "ES", 5.0 * np.sign(signal + 1e-12)))
     assert "mV" in err.value.hint
+
+
+def test_a_folder_or_a_pipe_is_named_as_such_not_as_missing(tmp_path):
+    import os
+
+    with pytest.raises(DataFileError, match="is a folder, not a file"):
+        read_trc(tmp_path)
+    pipe = tmp_path / "pipe.trc"
+    os.mkfifo(pipe)
+    with pytest.raises(DataFileError, match="not a regular file"):
+        read_trc(pipe)
+    with pytest.raises(DataFileError, match="does not exist"):
+        read_c3d(tmp_path / "missing.c3d")
+
+
+def test_a_gap_in_a_motion_is_named(tmp_path):
+    times = np.arange(50) / 100.0
+    values = np.column_stack([0.1 * times, times])
+    values[17, 0] = np.nan
+    path = tmp_path / "gap.mot"
+    write_opensim_table(path, "ik", ["hip_flexion_r", "pelvis_tx"], times, values)
+    with pytest.raises(DataFileError, match="'hip_flexion_r' is NaN at row 18"):
+        read_motion(path)

@@ -191,7 +191,8 @@ def device_state(
             )
     for ax in axes:
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="upper right")
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7, loc="upper right")
     axes[0].set_title(f"{title}: the device's state")
     fig.tight_layout()
     fig.savefig(path, dpi=100)

@@ -17,11 +17,13 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from exobench.errors import SignalError
 from exobench.human.emg import envelope_at
 from exobench.human.lumbar_moment import TrialMoment, session_moments
 from exobench.human.muscle_activity import SessionEnvelopes, session_envelopes
 from exobench.human.opensim_model import import_opensim
 from exobench.human.session import HumanSessionConfig
+from exobench.human.session_files import check_session_files
 from exobench.human.strategy import identify_gains, own_torque
 from exobench.human.strategy_summary import HumanSummary, summarize_strategy
 from exobench.human.subject_model import subject_model
@@ -59,6 +61,18 @@ def _trial_analyses(
     trials = {}
     for trial in session.trials:
         moment, envelope = moments[trial.name], emg.envelopes[trial.name]
+        bad = [q for q in envelope.quality if q.clipped]
+        if bad and session.emg.settings.bad_channels == "error":
+            named = ", ".join(
+                f"{q.channel} ({100 * q.clipped_fraction:.1f} % at the rail, flat for "
+                f"{q.longest_flat_s:.2f} s)"
+                for q in bad
+            )
+            raise SignalError(
+                f"trial {trial.name}: EMG clipped, saturated or dead: {named}",
+                hint="check the amplifier's gain and the electrodes, or set "
+                "emg.settings.bad_channels: warn to analyse it anyway",
+            )
         trials[trial.name] = TrialAnalysis(
             trial,
             moment.times_s,
@@ -88,6 +102,7 @@ def analyze_session(
         The summary and the per-trial results (arrays, for the plots and tables).
     """
     say = progress or (lambda _: None)
+    check_session_files(session, root)
     human = subject_model(session, root)
     moments = session_moments(human, session, root, say)
     emg = session_envelopes(session, root, say)

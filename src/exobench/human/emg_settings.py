@@ -48,6 +48,11 @@ class EmgSettings(StrictConfig):
     clip_fraction_limit: float = Field(
         0.001, ge=0, description="fraction of samples at the rail above which a channel is clipped"
     )
+    bad_channels: Literal["error", "warn"] = Field(
+        "error",
+        description="a clipped, saturated or dead channel stops the analysis (error) or is only "
+        "reported (warn)",
+    )
 
     @model_validator(mode="after")
     def _band_in_order(self) -> EmgSettings:

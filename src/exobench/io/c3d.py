@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 from exobench.errors import DataFileError
 from exobench.io.analog_data import AnalogData, unit_to_si
 from exobench.io.force_plate import ForcePlateData
+from exobench.io.input_file import require_input_file
 from exobench.io.marker_data import MarkerData
 from exobench.io.plausibility import check_finite_or_missing, check_marker_extent
 
@@ -131,8 +132,7 @@ def read_c3d(path: Path | str) -> C3dRecording:
     import ezc3d
 
     path = Path(path)
-    if not path.is_file():
-        raise DataFileError(f"C3D file {path} does not exist", hint="check the path")
+    require_input_file(path, "C3D file")
     check_c3d_size(path)
     try:
         c3d = ezc3d.c3d(str(path), extract_forceplat_data=True)

@@ -9,6 +9,7 @@ import numpy as np
 
 from exobench.errors import DataFileError
 from exobench.io.analog_data import AnalogData, unit_to_si
+from exobench.io.input_file import require_input_file
 from exobench.io.text_rows import numeric_row
 
 MAX_EMG_V = 1.0
@@ -29,8 +30,7 @@ def read_emg_csv(path: Path | str, time_column: str = "time") -> AnalogData:
         DataFileError: Missing file, no time column, garbled or cut rows, irregular sampling.
     """
     path = Path(path)
-    if not path.is_file():
-        raise DataFileError(f"EMG file {path} does not exist", hint="check the path")
+    require_input_file(path, "EMG file")
     lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
     if len(lines) < 3:
         raise DataFileError(f"{path} holds fewer than two samples", hint="the file is truncated")

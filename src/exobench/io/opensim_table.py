@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from exobench.errors import ChannelNotFoundError, DataFileError, format_choices
+from exobench.io.input_file import require_input_file
 from exobench.io.plausibility import check_angle_range, check_finite_or_missing, check_time_column
 from exobench.io.text_rows import numeric_row
 from exobench.io.warnings import DataFileWarning
@@ -83,8 +84,7 @@ def read_opensim_table(path: Path | str) -> OpenSimTable:
         DataFileError: Missing file, no ``endheader``, a garbled or cut row.
     """
     path = Path(path)
-    if not path.is_file():
-        raise DataFileError(f"OpenSim table {path} does not exist", hint="check the path")
+    require_input_file(path, "OpenSim table")
     lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
     try:
         end = next(
@@ -147,6 +147,13 @@ def read_motion(path: Path | str) -> OpenSimTable:
             that says ``inDegrees=no``).
     """
     table = read_opensim_table(path)
+    gaps = np.argwhere(np.isnan(table.values))
+    if gaps.size:
+        row, column = (int(v) for v in gaps[0])
+        raise DataFileError(
+            f"{path}: coordinate '{table.columns[column]}' is NaN at row {row + 1}",
+            hint="a motion needs every coordinate at every row: fill or cut the gap",
+        )
     angular = [i for i, c in enumerate(table.columns) if not is_translation(c)]
     check_angle_range(
         Path(path), tuple(table.columns[i] for i in angular), table.values[:, angular]

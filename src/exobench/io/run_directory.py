@@ -12,6 +12,7 @@ a user's folder of recordings is never a run directory, whatever ``--out`` says.
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import tempfile
 from collections.abc import Iterator, Sequence
@@ -74,6 +75,12 @@ def check_new_run_directory(
     parent = resolved.parent
     if parent.exists() and not parent.is_dir():
         raise RunDirectoryError(f"cannot create {target}: {parent} is not a folder")
+    existing = next((p for p in (parent, *parent.parents) if p.exists()), None)
+    if existing is not None and not os.access(existing, os.W_OK | os.X_OK):
+        raise RunDirectoryError(
+            f"cannot create {target}: {existing} is not writable",
+            hint="choose an --out in a folder you can write to",
+        )
 
 
 @contextmanager

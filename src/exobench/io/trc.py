@@ -9,6 +9,7 @@ import numpy as np
 
 from exobench.errors import DataFileError
 from exobench.io.analog_data import unit_to_si
+from exobench.io.input_file import require_input_file
 from exobench.io.marker_data import MarkerData
 from exobench.io.plausibility import check_finite_or_missing, check_marker_extent, check_time_column
 from exobench.io.text_rows import numeric_row
@@ -30,8 +31,7 @@ def read_trc(path: Path | str) -> MarkerData:
         DataFileError: The file is missing, its header is not TRC, or a row is incomplete.
     """
     path = Path(path)
-    if not path.is_file():
-        raise DataFileError(f"TRC file {path} does not exist", hint="check the path")
+    require_input_file(path, "TRC file")
     lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
     if len(lines) < 5 or not lines[0].startswith("PathFileType"):
         raise DataFileError(

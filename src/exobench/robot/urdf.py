@@ -80,6 +80,8 @@ def parse_urdf(path: Path) -> ET.Element:
         URDFNotFoundError: If the file does not exist.
         RobotModelError: If it is not a URDF.
     """
+    if path.is_dir():
+        raise RobotModelError(f"URDF {path} is a folder, not a file", hint="give the .urdf file")
     if not path.is_file():
         raise URDFNotFoundError(
             f"URDF not found: {path}",

@@ -14,6 +14,7 @@ from exobench.robot.model import RobotModel
 from exobench.robot.standing_torques import standing_joint_torques
 from exobench.sim.ground_truth import GroundTruthLog, RowLog
 from exobench.sim.joint_servo import JointServo
+from exobench.sim.mujoco_messages import last_warning, route_mujoco_warnings
 from exobench.sim.scene import Scene
 from exobench.sim.sensor_noise import SensorNoise
 from exobench.sim.torque_sensing import MotorCurrentTorqueSensing
@@ -55,6 +56,7 @@ class MujocoPlant:
         record_truth: bool = True,
         noise_stream: tuple[int, ...] = (),
     ) -> None:
+        route_mujoco_warnings()
         self.scene = scene
         self.model = scene.model
         self.data = mujoco.MjData(self.model)
@@ -249,8 +251,10 @@ class MujocoPlant:
         # Bring sensors and derived quantities to the state reached, so that read() reports now.
         mujoco.mj_forward(self.model, self.data)
         if not np.all(np.isfinite(self.data.qpos)):
+            said = last_warning()
             raise SimulationError(
-                f"the simulation diverged at t = {self.data.time:.3f} s",
+                f"the simulation diverged at t = {self.data.time:.3f} s"
+                + (f" (MuJoCo: {said})" if said else ""),
                 hint="lower the servo gains or the physics time step",
             )
 

@@ -19,7 +19,6 @@ import numpy as np
 import pinocchio as pin
 
 from exobench.evaluation.metrics import ConditionTables
-from exobench.robot.floating_base import configuration_with_foot_fixed
 from exobench.robot.model import RobotModel
 
 MOMENT_ARM_M = 0.05
@@ -32,12 +31,15 @@ def trunk_flexion_deg(robot: RobotModel, tables: ConditionTables) -> np.ndarray:
     columns = tables.sensor_columns
     angles = [columns.index(f"jointAngles_{n}_rad") for n in robot.joint_names]
     trunk = robot.frame_id("trunk")
+    sole = robot.frame_id("right_sole")
+    # One model data for all rows (building one per sample cost more than the kinematics). With
+    # the right sole flat on the floor the trunk's attitude is its rotation in the sole's frame,
+    # whatever the base: one forward kinematics per sample, base at the origin.
     data = robot.create_data()
     out = np.zeros(tables.with_device.shape[0])
     for k, row in enumerate(tables.with_device[:, angles]):
-        q = configuration_with_foot_fixed(robot, row, "right_sole", pin.SE3.Identity())
-        pin.framesForwardKinematics(robot.pinocchio, data, q)
-        rotation = data.oMf[trunk].rotation
+        pin.framesForwardKinematics(robot.pinocchio, data, robot.configuration(row))
+        rotation = data.oMf[sole].rotation.T @ data.oMf[trunk].rotation
         out[k] = np.degrees(np.arctan2(rotation[0, 2], rotation[2, 2]))
     return out
 

@@ -80,3 +80,17 @@ def test_sigterm_leaves_no_partial_folder_and_no_parents(tmp_path):
     assert process.returncode == 143, err
     assert "terminated" in err and "Traceback" not in err
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="POSIX pipes")
+def test_a_reader_that_stops_reading_is_no_traceback():
+    # `exobench config-schema evaluate | head -c 100`: the pipe closes under a large output.
+    result = subprocess.run(
+        f"{sys.executable} -m exobench.cli config-schema evaluate | head -c 100",
+        shell=True,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert len(result.stdout) == 100
+    assert "Traceback" not in result.stderr and "BrokenPipe" not in result.stderr

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import signal
 import sys
 import threading
@@ -653,6 +654,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Terminated:
         print("exobench: terminated; no partial output was kept", file=sys.stderr)
         return 143
+    except BrokenPipeError:
+        # Whoever read the output stopped reading (`exobench config-schema | head`): nothing
+        # to report; stdout goes to /dev/null so that closing it at exit does not fail again.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 141
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)

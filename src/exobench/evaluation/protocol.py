@@ -81,6 +81,7 @@ def run_condition(
     # Step 3, on the common time base of the control periods.
     assist = extract_assist(with_device, step2.series, columns, robot.joint_names)
     _write_tables(folder, setup, step1, step2, assist)
+    faults = getattr(run.device, "faults", ())
     facts = ConditionFacts(
         step1_fall=_fall(step1.run),
         step2_fall=_fall(step2),
@@ -98,8 +99,8 @@ def run_condition(
             zip(robot.joint_names, errors_deg.tolist(), strict=True)
         ),
         replays=replayed.replays,
-        faults=[fault.describe() for fault in getattr(run.device, "faults", ())],
-        fault_starts_s=[fault.start_s for fault in getattr(run.device, "faults", ())],
+        faults=[fault.describe() for fault in faults],
+        fault_starts_s=[fault.start_s for fault in faults],
         safety_stop=(
             f"{setup.safety.reason} at t = {setup.safety.held_at_s:.2f} s"
             if setup.safety is not None and setup.safety.held_at_s is not None

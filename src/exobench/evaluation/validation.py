@@ -27,7 +27,7 @@ from pydantic import Field, model_validator
 from exobench.evaluation.config import EvaluationConfig
 from exobench.io.config_file import StrictConfig, require_unique
 from exobench.robot.inertial_error import InertialErrorConfig
-from exobench.sim.config import JointDynamics, NoiseConfig, TorqueSensingConfig
+from exobench.sim.config import NoiseConfig, TorqueSensingConfig
 
 JOINTS = ("waist", "hip_right", "hip_left")
 """The assisted joints whose extraction errors are tabulated."""
@@ -77,15 +77,14 @@ class SensingCase(StrictConfig):
     def evaluation(self, base: EvaluationConfig, seed: int) -> EvaluationConfig:
         """``base`` under this sensing condition, its random parts drawn from ``seed``."""
         sim = base.sim
+        # The same friction on every joint, the default's and each one set apart alike
+        # (friction_Nm is validated here, so the copies need no second validation).
+        rubbing = {"frictionloss_Nm": self.friction_Nm}
         joints = sim.joints.model_copy(
             update={
-                "default": sim.joints.default.model_copy(
-                    update={"frictionloss_Nm": self.friction_Nm}
-                ),
+                "default": sim.joints.default.model_copy(update=rubbing),
                 "joints": {
-                    name: JointDynamics.model_validate(
-                        {**dynamics.model_dump(), "frictionloss_Nm": self.friction_Nm}
-                    )
+                    name: dynamics.model_copy(update=rubbing)
                     for name, dynamics in sim.joints.joints.items()
                 },
             }

@@ -128,7 +128,7 @@ def run_calibration(
     """
     with run_directory(out, overwrite) as folder:
         run, found = calibrate(config, show_progress)
-        robot_columns = sensor_columns(config.robot.load(True, 0.0))
+        robot_columns = sensor_columns(run.plant.scene.robot)
         write_resolved_config(folder / "config.yaml", config)
         write_timeseries_csv(folder / "timeseries.csv", robot_columns, run.series)
         joints = {

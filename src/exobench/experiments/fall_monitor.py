@@ -3,12 +3,10 @@
 from __future__ import annotations
 
 from exobench.control.controller import Controller
-from exobench.estimation.fall_detector import FallDetectorConfig, SensorFallDetector
+from exobench.estimation.fall_detector import FallDetectorConfig, G, SensorFallDetector
 from exobench.experiments.recorder import Recorder
 from exobench.robot.interface import FallVerdict, Sensors
 from exobench.robot.model import RobotModel
-
-G = 9.81
 
 
 class FallMonitor(Recorder):

@@ -133,10 +133,12 @@ def demo_timing() -> dict[str, float]:
     }
 
 
-def retarget_frames_per_s() -> dict[str, float]:
+def retarget_frames_per_s(repeats: int = 3) -> dict[str, float]:
     """Frames per second of `exobench retarget` on the synthetic stoop lift (one core).
 
-    The whole chain per frame: identification, feasibility, quality; 500 frames at 100 Hz.
+    The whole chain per frame: identification, feasibility, quality; 500 frames at 100 Hz. The
+    fastest of ``repeats`` runs (as `timeit` reports: the others measure what else the machine
+    was doing); each run builds its own collision hulls.
     """
     from exobench.human.synthetic import SyntheticSubjectConfig, write_synthetic_session
     from exobench.retarget.recording import session_recording
@@ -152,12 +154,15 @@ def retarget_frames_per_s() -> dict[str, float]:
     robot = load_robot_model()
     load = robot_load_kg(recording.load_kg, recording.person_mass_kg, robot.total_mass_kg)
     loaded = with_load_and_device(robot, load, WornDeviceMass())
+    walls = []
     with threadpool_limits(limits=1):
-        start = time.perf_counter()
-        result = retarget_markers(recording.markers, loaded)
-        wall = time.perf_counter() - start
+        for _ in range(repeats):
+            start = time.perf_counter()
+            result = retarget_markers(recording.markers, loaded)
+            walls.append(time.perf_counter() - start)
     return {
-        "retarget_frames_per_s": result.quality.frames / wall,
+        "retarget_frames_per_s": result.quality.frames / min(walls),
+        "retarget_frames_per_s_slowest": result.quality.frames / max(walls),
         "retarget_frames": float(result.quality.frames),
     }
 

@@ -85,6 +85,28 @@ def test_marker_jacobian_matches_finite_differences(jvrc):
             morphed.model, morphed.data, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
         )[:3]
         np.testing.assert_allclose(analytic, numeric[m], atol=2e-6)
+    # The whole-array form (every marker from data.J at once) against both.
+    positions, jacobians = morphed.marker_jacobians(q)
+    np.testing.assert_allclose(positions, base, atol=1e-12)
+    np.testing.assert_allclose(jacobians, numeric, atol=2e-6)
+    for m, frame in enumerate(morphed.marker_frames):
+        np.testing.assert_allclose(positions[m], morphed.data.oMf[frame].translation, atol=1e-12)
+
+
+def test_the_terms_from_the_morphed_placements_are_those_of_the_plain_model(jvrc):
+    """A morphing turns nothing: the stretched model's placements give the same terms."""
+    model = jvrc.pinocchio
+    rng = np.random.default_rng(6)
+    sites = marker_sites(model, JVRC1_LANDMARKS, JVRC1_SEGMENTS)
+    terms = MarkerPositionTerms(model, sites, JVRC1_SEGMENTS)
+    for _ in range(3):
+        q, scales = _random_state(model, rng)
+        offsets = nominal_offsets(sites, JVRC1_LANDMARKS, JVRC1_SEGMENTS, scales)
+        morphed = MorphedModel(model, JVRC1_SEGMENTS, sites, Morphing(scales, offsets))
+        morphed.marker_jacobians(q)
+        placed = terms.from_placements(morphed.joint_placements())
+        for fast, plain in zip(placed, terms(q), strict=True):
+            np.testing.assert_allclose(fast, plain, atol=1e-13)
 
 
 def test_stretching_a_segment_lengthens_it_and_turns_nothing(jvrc):

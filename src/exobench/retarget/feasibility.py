@@ -9,7 +9,7 @@ polygon shrunk by the margin (`CenterOfMassSupportLimit`, an inequality: it does
 the CoM is well inside, so it never resists a balanced motion), the torques that hold each
 posture stay within a share of the motors' effort limits (`StaticTorqueLimit`), and a control
 barrier keeps the links that may touch apart (`SelfCollisionModel`, Pink's self-collision
-barrier).
+barrier with its Jacobian in array form).
 """
 
 from __future__ import annotations
@@ -28,6 +28,10 @@ from exobench.errors import RetargetError
 from exobench.io.config_file import StrictConfig
 from exobench.retarget.com_support_limit import CenterOfMassSupportLimit
 from exobench.retarget.self_collision import SelfCollisionModel
+from exobench.retarget.self_collision_barrier import (
+    DistanceConfiguration,
+    WholeArraySelfCollisionBarrier,
+)
 from exobench.retarget.static_torque_limit import StaticTorqueLimit
 from exobench.retarget.support_polygon import SupportPolygon
 from exobench.robot.dynamics import frame_placement
@@ -139,7 +143,6 @@ def make_feasible(
         The configurations of the real robot, soles on the floor, and where they stand.
     """
     import pink
-    from pink.barriers import SelfCollisionBarrier
     from pink.exceptions import NoSolutionFound
     from pink.limits import ConfigurationLimit, VelocityLimit
     from pink.tasks import FrameTask, PostureTask
@@ -162,7 +165,7 @@ def make_feasible(
     # distances and their Jacobians of all 537 pairs at every QP were most of the time.
     samples = np.vstack([start[None], wanted[::5], wanted[-1:]])
     watched = collisions.pairs_near(samples, config.self_collision_watch_m)
-    configuration = pink.Configuration(
+    configuration = DistanceConfiguration(
         model,
         robot.create_data(),
         start,
@@ -172,7 +175,7 @@ def make_feasible(
     # A gain of γ [1/s] lets a pair approach its minimum distance no faster than e^{−γt}, and
     # pushes a pair that starts too close apart at that rate: 50 /s recovers a third of the
     # way per 6.7 ms step (the person's arms may rest where the robot's hulls overlap).
-    barrier = SelfCollisionBarrier(
+    barrier = WholeArraySelfCollisionBarrier(
         n_collision_pairs=max(min(config.self_collision_pairs, len(watched.collisionPairs)), 1),
         gain=50.0,
         d_min=config.self_collision_min_m,
@@ -242,10 +245,11 @@ def make_feasible(
     # the right sole stays planted.
     smoothed = smooth_joint_angles(solved, rate_hz, config.output_cutoff_hz)
     lower, upper = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
+    scratch = robot.create_data()
     final = np.array(
         [
             configuration_with_foot_fixed(
-                robot, np.clip(q[7:], lower, upper), f"{anchor}_sole", soles[anchor]
+                robot, np.clip(q[7:], lower, upper), f"{anchor}_sole", soles[anchor], scratch
             )
             for q in smoothed
         ]

@@ -23,6 +23,7 @@ from functools import cached_property
 import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
+from scipy.linalg import cho_factor, cho_solve, solve_triangular
 
 from exobench.errors import RetargetError
 from exobench.retarget.landmarks import RobotLandmark
@@ -170,42 +171,49 @@ class _Problem:
         h_mm, g_m = self.prior_normal_equations(values)
         rest_weight = np.zeros(nv)
         rest_weight[6:] = self.weights.rest_posture_m2_per_rad2
-        data = morphed.data
+        regularizer = np.diag(rest_weight) + 1e-9 * np.eye(nv)
         blocks = []
         for t in range(q.shape[0]):
             seen = np.flatnonzero(np.all(np.isfinite(markers[t]), axis=1))
-            pin.computeJointJacobians(morphed.model, data, q[t])
-            pin.updateFramePlacements(morphed.model, data)
-            _, stretch, rotation = terms(q[t])
-            j_q = np.zeros((3 * seen.size, nv))
-            j_m = np.zeros((3 * seen.size, n_m))
-            error = np.zeros(3 * seen.size)
-            for row, m in enumerate(seen):
-                frame = morphed.marker_frames[m]
-                rows = slice(3 * row, 3 * row + 3)
-                error[rows] = markers[t, m] - data.oMf[frame].translation
-                j_q[rows] = pin.getFrameJacobian(
-                    morphed.model, data, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-                )[:3]
-                j_m[rows, :n_seg] = stretch[m]
-                j_m[rows, n_seg + 3 * m : n_seg + 3 * m + 3] = rotation[m]
-            h_tt = j_q.T @ j_q + np.diag(rest_weight) + 1e-9 * np.eye(nv)
-            g_t = j_q.T @ error
+            positions, jacobians = morphed.marker_jacobians(q[t])
+            _, stretch, rotation = terms.from_placements(morphed.joint_placements())
+            error = markers[t, seen] - positions[seen]  # (seen x 3)
+            j_q = jacobians[seen]  # (seen x 3 x nv)
+            j_s = stretch[seen]  # (seen x 3 x segments)
+            r_o = rotation[seen]  # (seen x 3 x 3): a marker moves with its offset as R o
+            # The morphing's Jacobian is [S | blockdiag(R)]: its products are written out per
+            # block (Rᵀ R = I), not formed as a dense (3·markers x unknowns) matrix.
+            offsets = ((n_seg + 3 * seen)[:, None] + np.arange(3)[None, :]).reshape(-1)
+            j_q_flat, j_s_flat = j_q.reshape(-1, nv), j_s.reshape(-1, n_seg)
+            h_tt = j_q_flat.T @ j_q_flat + regularizer
+            g_t = j_q_flat.T @ error.reshape(-1)
             g_t[6:] += rest_weight[6:] * (self.rest - q[t, 7:])
-            h_tm = j_q.T @ j_m
-            h_mm += j_m.T @ j_m
-            g_m += j_m.T @ error
-            factor = np.linalg.cholesky(h_tt)
-            solved_g = np.linalg.solve(factor.T, np.linalg.solve(factor, g_t))
-            solved_m = np.linalg.solve(factor.T, np.linalg.solve(factor, h_tm))
-            h_mm -= h_tm.T @ solved_m
-            g_m -= h_tm.T @ solved_g
-            blocks.append((solved_g, solved_m))
+            h_tm = np.zeros((nv, n_m))
+            h_tm[:, :n_seg] = j_q_flat.T @ j_s_flat
+            h_tm[:, offsets] = np.transpose(
+                np.matmul(np.transpose(j_q, (0, 2, 1)), r_o), (1, 0, 2)
+            ).reshape(nv, -1)
+            h_mm[:n_seg, :n_seg] += j_s_flat.T @ j_s_flat
+            cross = np.matmul(np.transpose(j_s, (0, 2, 1)), r_o)  # (seen x segments x 3)
+            h_mm[:n_seg, offsets] += np.transpose(cross, (1, 0, 2)).reshape(n_seg, -1)
+            h_mm[offsets, :n_seg] += np.transpose(cross, (0, 2, 1)).reshape(-1, n_seg)
+            h_mm[offsets, offsets] += 1.0
+            g_m[:n_seg] += j_s_flat.T @ error.reshape(-1)
+            g_m[offsets] += np.einsum("kab,ka->kb", r_o, error).reshape(-1)
+            # Eliminate the frame: H_mm −= H_tmᵀ H_tt⁻¹ H_tm with H_tt = L Lᵀ.
+            factor = cho_factor(h_tt, lower=True, check_finite=False)
+            reduced = solve_triangular(factor[0], h_tm, lower=True, check_finite=False)
+            reduced_g = solve_triangular(factor[0], g_t, lower=True, check_finite=False)
+            h_mm -= reduced.T @ reduced
+            g_m -= reduced.T @ reduced_g
+            blocks.append((factor, g_t, h_tm))
         step_m = np.linalg.solve(h_mm, g_m)
         new_q = np.empty_like(q)
         lower, upper = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
-        for t, (solved_g, solved_m) in enumerate(blocks):
-            new_q[t] = pin.integrate(model, q[t], solved_g - solved_m @ step_m)
+        for t, (factor, g_t, h_tm) in enumerate(blocks):
+            new_q[t] = pin.integrate(
+                model, q[t], cho_solve(factor, g_t - h_tm @ step_m, check_finite=False)
+            )
             new_q[t, 7:] = np.clip(new_q[t, 7:], lower, upper)
         return new_q, values + step_m
 

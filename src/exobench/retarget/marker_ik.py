@@ -61,22 +61,16 @@ def fit_frame(
     Returns:
         The fitted configuration.
     """
-    model, data = morphed.model, morphed.data
+    model = morphed.model
     seen = np.flatnonzero(np.all(np.isfinite(targets), axis=1))
-    frames = [morphed.marker_frames[i] for i in seen]
     goal = targets[seen]
     q = _clip_joints(model, q0)
-    jacobian = np.zeros((3 * len(frames), model.nv))
     regularizer = damping * np.eye(model.nv)
     lower, upper = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
     for _ in range(iterations):
-        pin.computeJointJacobians(model, data, q)
-        pin.updateFramePlacements(model, data)
-        error = np.concatenate([goal[k] - data.oMf[f].translation for k, f in enumerate(frames)])
-        for k, f in enumerate(frames):
-            jacobian[3 * k : 3 * k + 3] = pin.getFrameJacobian(
-                model, data, f, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-            )[:3]
+        positions, jacobians = morphed.marker_jacobians(q)
+        error = (goal - positions[seen]).reshape(-1)
+        jacobian = jacobians[seen].reshape(-1, model.nv)
         # Joints at a limit and pushed outwards are held (active set), the rest move.
         free = np.ones(model.nv, dtype=bool)
         gradient = jacobian.T @ error

@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 from exobench.errors import MarkerMapError, RobotModelError, format_choices
 from exobench.retarget.landmarks import RobotLandmark
 from exobench.retarget.segments import MorphSegment
+from exobench.retarget.support_mask import support_mask
 
 FloatArray = NDArray[np.float64]
 
@@ -160,12 +161,51 @@ class MorphedModel:
             self.marker_frames.append(int(stretched.addFrame(frame, False)))
         self.model = stretched
         self.data = stretched.createData()
+        # The markers as offsets from the few joints that carry them, for whole-array kinematics.
+        self._joints = sorted({int(site.joint) for site in sites})
+        self._joint_of = np.array([self._joints.index(int(site.joint)) for site in sites])
+        offsets = [site.offset_in_joint(morphing.offsets_m[site.name]) for site in sites]
+        self._offsets = np.array([[*o, 1.0] for o in offsets]).reshape(len(sites), 4, 1)
+        # [I  −[p]×] per marker: a spatial velocity at the origin to the marker's velocity.
+        self._shift = np.zeros((len(sites), 3, 6))
+        self._shift[:, [0, 1, 2], [0, 1, 2]] = 1.0
+        # Which velocity columns move each marker: those of the joints that carry its joint.
+        self._support = np.array([support_mask(stretched, site.joint) for site in sites]).reshape(
+            len(sites), stretched.nv
+        )
+
+    def joint_placements(self) -> FloatArray:
+        """Every joint's world placement in ``data`` as last computed (joints x 4 x 4)."""
+        return np.array([placement.homogeneous for placement in self.data.oMi])
+
+    def _positions_from_joints(self) -> FloatArray:
+        """The markers from the joint placements in ``data.oMi`` (markers x 3) [m]."""
+        carriers = np.array([self.data.oMi[j].homogeneous for j in self._joints])
+        return np.asarray((carriers[self._joint_of] @ self._offsets)[:, :3, 0])
 
     def marker_positions(self, q: FloatArray) -> FloatArray:
         """World positions of the markers at ``q`` (markers x 3) [m]."""
         pin.forwardKinematics(self.model, self.data, q)
-        pin.updateFramePlacements(self.model, self.data)
-        return np.array([self.data.oMf[f].translation for f in self.marker_frames])
+        return self._positions_from_joints()
+
+    def marker_jacobians(self, q: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The markers' positions and their Jacobians at ``q``, all markers at once.
+
+        ``data.J`` after `pinocchio.computeJointJacobians` holds every joint's motion
+        subspace as a spatial velocity at the world origin; a point ``p`` on a body moves at
+        ``v + ω × p`` (its LOCAL_WORLD_ALIGNED frame Jacobian), with the columns of the joints
+        that do not carry the body masked out.
+
+        Returns:
+            Positions (markers x 3) [m] and Jacobians (markers x 3 x nv) [m/rad, m/m].
+        """
+        pin.computeJointJacobians(self.model, self.data, q)
+        p = self._positions_from_joints()
+        shift = self._shift
+        shift[:, 0, 4], shift[:, 0, 5] = p[:, 2], -p[:, 1]
+        shift[:, 1, 3], shift[:, 1, 5] = -p[:, 2], p[:, 0]
+        shift[:, 2, 3], shift[:, 2, 4] = p[:, 1], -p[:, 0]
+        return p, np.matmul(shift, self.data.J) * self._support[:, None, :]
 
 
 def chain_joints(model: pin.Model, joint: int) -> list[int]:
@@ -216,11 +256,24 @@ class MarkerPositionTerms:
     def __call__(self, q: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
         """``fixed`` (markers x 3) [m], ``S`` (markers x 3 x segments) [m], ``R`` (m. x 3 x 3)."""
         pin.forwardKinematics(self.model, self.data, q)
-        rotations = np.array([frame.rotation for frame in self.data.oMi])
-        steps = np.einsum("jab,jb->ja", rotations[self.parents], self.translations)
-        fixed = self.data.oMi[1].translation + self.fixed_chain @ steps
-        stretch = np.einsum("smj,ja->mas", self.segment_chain, steps)
-        return fixed, stretch, rotations[self.site_joints]
+        placements = np.array([placement.homogeneous for placement in self.data.oMi])
+        return self.from_placements(placements)
+
+    def from_placements(self, placements: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The terms from every joint's world placement (joints x 4 x 4) at the posture.
+
+        A morphing changes no rotation, so the placements of the morphed model at the same
+        ``q`` serve as well as the unstretched model's: only their rotations are read, and the
+        root's translation (which no scale changes either).
+        """
+        rotations = placements[:, :3, :3]
+        steps = (rotations[self.parents] @ self.translations[:, :, None])[:, :, 0]
+        fixed = placements[1, :3, 3] + self.fixed_chain @ steps
+        n_segments, n_markers, n_joints = self.segment_chain.shape
+        stretch = (self.segment_chain.reshape(-1, n_joints) @ steps).reshape(
+            n_segments, n_markers, 3
+        )
+        return fixed, np.transpose(stretch, (1, 2, 0)), rotations[self.site_joints]
 
 
 def marker_position_terms(

@@ -100,8 +100,12 @@ def motion_dynamics(robot: RobotModel, q: FloatArray, rate_hz: float) -> MotionD
         # The free-flyer's wrench is in the base frame, about the base origin.
         base = pin.XYZQUATToSE3(q[t][:7])
         force = base.rotation @ tau[:3]
-        moment = base.rotation @ tau[3:6] + np.cross(base.translation, force)
-        zmp[t] = (-moment[1] / force[2], moment[0] / force[2]) if force[2] > 1e-6 else np.nan
+        x, y, z = base.translation
+        moment = base.rotation @ tau[3:6]
+        # About the world origin: the base moment plus (base origin) × force, its x and y rows.
+        moment_x = moment[0] + y * force[2] - z * force[1]
+        moment_y = moment[1] + z * force[0] - x * force[2]
+        zmp[t] = (-moment_y / force[2], moment_x / force[2]) if force[2] > 1e-6 else np.nan
     return MotionDynamics(zmp, ratio, joints)
 
 

@@ -22,6 +22,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 from pydantic import Field
+from threadpoolctl import threadpool_limits
 
 from exobench.errors import RetargetError
 from exobench.io.config_file import StrictConfig
@@ -265,7 +266,19 @@ def retarget_markers(
         MarkerMapError: If a marker cannot be placed on the robot.
         RetargetError: If the recording has too few frames or no marker.
     """
-    config = config or RetargetConfig()
+    # Its matrices are small (a frame's normal equations, a QP of 50 unknowns): a multithreaded
+    # BLAS only adds hand-offs between threads (on 2 cores the identification took 16 s with
+    # OpenBLAS's threads against 1.5 s on one).
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _retarget_markers(markers, robot, config or RetargetConfig(), progress)
+
+
+def _retarget_markers(
+    markers: MarkerData,
+    robot: RobotModel,
+    config: RetargetConfig,
+    progress: Callable[[str], None] | None,
+) -> RetargetResult:
     say = progress or (lambda _: None)
     landmarks = load_marker_map(config.marker_map).landmarks(markers.names)
     if len(landmarks) < 3:

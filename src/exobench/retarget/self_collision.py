@@ -93,31 +93,74 @@ class SelfCollisionModel:
         self.model = model
         self.geometry = geometry
         self.data = model.createData()
-        self.geometry_data = geometry.createData()
+        # Each hull's bounding sphere (in its own frame): two spheres farther apart than their
+        # radii bound the hulls' distance from below, which spares most pairs the GJK query.
+        centres, radii = [], []
+        for item in objects:
+            item.geometry.computeLocalAABB()
+            centres.append(np.asarray(item.geometry.aabb_center, dtype=float))
+            radii.append(float(item.geometry.aabb_radius))
+        self._centres = np.array([[*c, 1.0] for c in centres]).reshape(-1, 4, 1)
+        self._radii = np.array(radii)
+        self._set_pairs()
         rest = self.distances(solve_standing_posture(robot).q)
         for index in sorted(np.flatnonzero(rest < TOUCHING_AT_REST_M), reverse=True):
             geometry.removeCollisionPair(geometry.collisionPairs[int(index)])
-        self.geometry_data = geometry.createData()
+        self._set_pairs()
+
+    def _set_pairs(self) -> None:
+        self.geometry_data = self.geometry.createData()
+        pairs = self.geometry.collisionPairs
+        self._first = np.array([int(p.first) for p in pairs], dtype=int)
+        self._second = np.array([int(p.second) for p in pairs], dtype=int)
 
     @property
     def pair_count(self) -> int:
         """Number of pairs checked."""
         return len(self.geometry.collisionPairs)
 
-    def distances(self, q: FloatArray) -> FloatArray:
-        """Distance of every checked pair at ``q`` [m] (negative: overlapping hulls)."""
-        pin.computeDistances(self.model, self.data, self.geometry, self.geometry_data, q)
-        return np.array([r.min_distance for r in self.geometry_data.distanceResults])
+    def lower_bounds(self, q: FloatArray) -> FloatArray:
+        """A lower bound of every checked pair's distance at ``q``, from bounding spheres [m].
+
+        Also places the hulls at ``q`` for the exact queries that follow.
+        """
+        pin.updateGeometryPlacements(self.model, self.data, self.geometry, self.geometry_data, q)
+        placements = np.array([placement.homogeneous for placement in self.geometry_data.oMg])
+        centres = (placements @ self._centres)[:, :3, 0]
+        gap = np.linalg.norm(centres[self._first] - centres[self._second], axis=1)
+        return np.asarray(gap - self._radii[self._first] - self._radii[self._second])
+
+    def distances(self, q: FloatArray, below_m: float = np.inf) -> FloatArray:
+        """Distance of every checked pair at ``q`` [m] (negative: overlapping hulls).
+
+        Args:
+            q: The configuration.
+            below_m: Pairs whose bounding spheres are farther apart than this get that lower
+                bound (more than ``below_m``) instead of their exact distance [m].
+        """
+        bounds = self.lower_bounds(q)
+        for k in np.flatnonzero(bounds < below_m):
+            result = pin.computeDistance(self.geometry, self.geometry_data, int(k))
+            bounds[k] = result.min_distance
+        return bounds
 
     def closest(self, q: FloatArray) -> ClosestPair:
-        """The closest checked pair at ``q``."""
-        distances = self.distances(q)
-        index = int(np.argmin(distances))
+        """The closest checked pair at ``q``.
+
+        The pairs are queried nearest bound first; once a bound exceeds the closest distance
+        found, no pair left can be closer.
+        """
+        bounds = self.lower_bounds(q)
+        best, index = np.inf, 0
+        for k in np.argsort(bounds):
+            if bounds[k] >= best:
+                break
+            distance = pin.computeDistance(self.geometry, self.geometry_data, int(k)).min_distance
+            if distance < best:
+                best, index = distance, int(k)
         pair = self.geometry.collisionPairs[index]
         objects = self.geometry.geometryObjects
-        return ClosestPair(
-            float(distances[index]), (objects[pair.first].name, objects[pair.second].name)
-        )
+        return ClosestPair(float(best), (objects[pair.first].name, objects[pair.second].name))
 
     def pairs_near(self, configurations: FloatArray, within_m: float) -> pin.GeometryModel:
         """The hulls with only the pairs that come within ``within_m`` along ``configurations``.
@@ -131,7 +174,7 @@ class SelfCollisionModel:
         """
         near = np.zeros(self.pair_count, dtype=bool)
         for q in configurations:
-            near |= self.distances(q) < within_m
+            near |= self.distances(q, below_m=within_m) < within_m
         geometry = self.geometry.copy()
         pairs = list(self.geometry.collisionPairs)
         geometry.removeAllCollisionPairs()

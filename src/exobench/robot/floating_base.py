@@ -12,7 +12,11 @@ FloatArray = NDArray[np.float64]
 
 
 def configuration_with_foot_fixed(
-    model: RobotModel, joints: FloatArray, foot_frame: str, foot_placement: pin.SE3
+    model: RobotModel,
+    joints: FloatArray,
+    foot_frame: str,
+    foot_placement: pin.SE3,
+    data: pin.Data | None = None,
 ) -> FloatArray:
     """The configuration whose joint angles are ``joints`` and whose foot sits at a placement.
 
@@ -21,11 +25,12 @@ def configuration_with_foot_fixed(
         joints: Joint angles in joint order [rad].
         foot_frame: The frame that stays put (e.g. ``right_sole``).
         foot_placement: Its placement in the world.
+        data: Model data to work in (a loop over many postures passes one; None: a new one).
 
     Returns:
         The configuration ``q`` (base pose solved, joints as given).
     """
-    data = model.create_data()
+    data = data if data is not None else model.create_data()
     q = model.configuration(np.asarray(joints, dtype=float))
     pin.framesForwardKinematics(model.pinocchio, data, q)
     # With the base at the origin, oMf is the foot's placement relative to the base.

@@ -9,14 +9,13 @@ touch in the standing posture (the way an SRDF disables the pairs that always to
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from exobench.errors import RobotModelError
+from exobench.robot.geometry import load_geometry
 from exobench.robot.model import RobotModel
 from exobench.robot.standing_posture import solve_standing_posture
 
@@ -67,19 +66,7 @@ class SelfCollisionModel:
 
     def __init__(self, robot: RobotModel) -> None:
         model = robot.pinocchio
-        description = robot.description
-        dirs = [str(p.parent) for p in description.package_dirs.values()]
-        dirs += [str(p) for p in description.package_dirs.values()]
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            geometry = pin.buildGeomFromUrdf(
-                model, str(robot.urdf_path), pin.GeometryType.COLLISION, dirs
-            )
-        if geometry.ngeoms == 0:
-            raise RobotModelError(
-                f"{description.name}'s URDF has no collision geometry",
-                hint="self-collision needs <collision> elements in the URDF",
-            )
+        geometry = load_geometry(robot, pin.GeometryType.COLLISION)
         for item in geometry.geometryObjects:
             shape = item.geometry
             if hasattr(shape, "buildConvexHull"):

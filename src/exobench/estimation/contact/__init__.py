@@ -1,0 +1,1 @@
+"""Contact estimation (METHOD.md Chapter 3): the base state, the momentum observer, detection."""

@@ -1,0 +1,206 @@
+"""`BaseStateEstimator`: the floating base's pose and velocity from the IMU and the stance legs.
+
+The contact observer needs the whole state ``(q, v)`` of the floating-base model, and a robot
+measures only its joints. The base's orientation comes from the IMU: the gyro integrated on
+SO(3), its roll and pitch pulled towards the accelerometer's gravity direction (a complementary
+filter, as `SensorFallDetector` does for the tilt alone); yaw is the gyro's. Its position and
+velocity come from the legs whose soles carry weight (leg odometry): a loaded sole does not move,
+so with the sole's position ``p_f(q)`` and Jacobian ``J_f(q)`` relative to the base,
+
+    p_base = p_sole − R p_f(q),        v_base = −ω × p_f(q) − J_f(q) q̇        (base axes),
+
+averaged over the stance soles by their loads. A sole that lifts is re-anchored where it is when
+it lands again. The world frame is set at `reset`: gravity along −z, yaw 0, the origin on the
+floor between the soles.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+from pydantic import Field
+
+from exobench.io.config_file import StrictConfig
+from exobench.robot.interface import Sensors
+from exobench.robot.model import RobotModel
+
+FloatArray = NDArray[np.float64]
+
+G = 9.81
+
+
+class BaseStateConfig(StrictConfig):
+    """How the base state is estimated.
+
+    Attributes:
+        attitude_gain_per_s: Pull of roll and pitch towards the accelerometer [1/s].
+        stance_share: A sole carrying more than this share of the weight is in stance [-].
+    """
+
+    attitude_gain_per_s: float = Field(default=0.5, ge=0.0)
+    stance_share: float = Field(default=0.1, gt=0.0, lt=1.0)
+
+
+@dataclass(frozen=True)
+class BaseState:
+    """The floating-base model's state, as estimated.
+
+    Attributes:
+        q: Configuration (base position [m], quaternion xyzw, joint angles [rad]).
+        v: Velocity (base linear and angular velocity in base axes [m/s, rad/s], joint
+            velocities [rad/s]): Pinocchio's free-flyer convention.
+        stance: The sides whose soles carry weight.
+    """
+
+    q: FloatArray
+    v: FloatArray
+    stance: tuple[str, ...]
+
+    @property
+    def rotation(self) -> FloatArray:
+        """The base's orientation, world from base [-]."""
+        return np.asarray(pin.Quaternion(self.q[3:7]).toRotationMatrix())
+
+
+def _align(a: FloatArray, b: FloatArray) -> FloatArray:
+    """The smallest rotation that turns unit vector ``a`` onto unit vector ``b``."""
+    axis = np.cross(a, b)
+    s, c = float(np.linalg.norm(axis)), float(np.dot(a, b))
+    if s < 1e-12:
+        return np.eye(3) if c > 0 else np.asarray(pin.exp3(np.array([np.pi, 0.0, 0.0])))
+    return np.asarray(pin.exp3(axis / s * np.arctan2(s, c)))
+
+
+class BaseStateEstimator:
+    """Estimates the base's pose and velocity from the IMU, the encoders and the foot loads.
+
+    Args:
+        robot: The robot model (free-flyer base; its loads count in the weight).
+        config: Gains and the stance threshold.
+    """
+
+    def __init__(self, robot: RobotModel, config: BaseStateConfig | None = None) -> None:
+        self.robot = robot
+        self.config = config or BaseStateConfig()
+        model = robot.pinocchio
+        self.data = model.createData()
+        imu = model.frames[robot.frame_id(robot.frame_name("imu_gyrometer"))]
+        base = model.frames[robot.frame_id(robot.frame_name("base"))]
+        if imu.parentJoint != base.parentJoint:
+            raise ValueError("the IMU must be on the base link")
+        # The IMU's axes in the base's: its readings turned into base axes.
+        self.imu_in_base = (base.placement.inverse() * imu.placement).rotation
+        self.soles = {side: robot.frame_id(f"{side}_sole") for side in robot.soles}
+        self.weight_N = robot.total_mass_kg * G
+        self.rotation = np.eye(3)
+        self.anchors: dict[str, FloatArray] = {}
+        self.state = BaseState(pin.neutral(model), np.zeros(model.nv), ())
+        self._time_s = 0.0
+
+    def _relative_soles(
+        self, joints: FloatArray, velocities: FloatArray
+    ) -> dict[str, tuple[FloatArray, FloatArray]]:
+        """Each sole's position [m] and linear velocity [m/s] relative to the base, base axes."""
+        model, data = self.robot.pinocchio, self.data
+        q = self.robot.configuration(joints)
+        v = np.zeros(model.nv)
+        v[6:] = velocities
+        pin.forwardKinematics(model, data, q, v)
+        out = {}
+        for side, frame in self.soles.items():
+            position = pin.updateFramePlacement(model, data, frame).translation.copy()
+            velocity = pin.getFrameVelocity(
+                model, data, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+            ).linear.copy()
+            out[side] = (position, velocity)
+        return out
+
+    def _stance(self, sensors: Sensors) -> dict[str, float]:
+        loads = {side: float(w.force_N[2]) for side, w in sensors.foot_wrenches.items()}
+        threshold = self.config.stance_share * self.weight_N
+        return {
+            side: load for side, load in loads.items() if load > threshold and side in self.soles
+        }
+
+    def reset(self, sensors: Sensors) -> BaseState:
+        """Set the world from the first reading: gravity down, yaw 0, origin between the soles."""
+        self._time_s = sensors.time_s
+        up = self.imu_in_base @ np.asarray(sensors.accelerometer_m_s2, dtype=float)
+        up = up / np.linalg.norm(up) if np.linalg.norm(up) > 1e-6 else np.array([0.0, 0.0, 1.0])
+        self.rotation = _align(up, np.array([0.0, 0.0, 1.0]))
+        joints = np.asarray(sensors.joint_positions_rad, dtype=float)
+        soles = self._relative_soles(joints, np.zeros_like(joints))
+        middle = np.mean([self.rotation @ p for p, _ in soles.values()], axis=0)
+        position = -middle
+        position[2] = -min(float((self.rotation @ p)[2]) for p, _ in soles.values())
+        self.anchors = {side: position + self.rotation @ p for side, (p, _) in soles.items()}
+        return self._assemble(sensors, position, np.zeros(3), tuple(self._stance(sensors)))
+
+    def step(self, sensors: Sensors) -> BaseState:
+        """Take a reading; the state at its time."""
+        c = self.config
+        dt = max(sensors.time_s - self._time_s, 0.0)
+        self._time_s = sensors.time_s
+        omega = self.imu_in_base @ np.asarray(sensors.gyro_rad_s, dtype=float)
+        rotation = self.rotation @ np.asarray(pin.exp3(omega * dt))
+        specific = self.imu_in_base @ np.asarray(sensors.accelerometer_m_s2, dtype=float)
+        norm = float(np.linalg.norm(specific))
+        if 0.5 * G < norm < 1.5 * G and c.attitude_gain_per_s > 0:
+            # Turn the measured up (world axes) a share of the way onto the vertical.
+            measured = rotation @ (specific / norm)
+            correction = _align(measured, np.array([0.0, 0.0, 1.0]))
+            share = min(c.attitude_gain_per_s * dt, 1.0)
+            rotation = np.asarray(pin.exp3(share * pin.log3(correction))) @ rotation
+        self.rotation = rotation
+        joints = np.asarray(sensors.joint_positions_rad, dtype=float)
+        velocities = np.asarray(sensors.joint_velocities_rad_s, dtype=float)
+        soles = self._relative_soles(joints, velocities)
+        stance = self._stance(sensors)
+        if stance:
+            total = sum(stance.values())
+            position = (
+                sum(
+                    load * (self.anchors[side] - rotation @ soles[side][0])
+                    for side, load in stance.items()
+                )
+                / total
+            )
+            linear = (
+                sum(
+                    load * (-np.cross(omega, soles[side][0]) - soles[side][1])
+                    for side, load in stance.items()
+                )
+                / total
+            )
+        else:  # in the air (a fall): keep the last position, no leg to tell the velocity
+            position, linear = self.state.q[:3].copy(), self.state.v[:3].copy()
+        # Soles in the air follow the leg; they anchor where they land.
+        for side, (relative, _) in soles.items():
+            if side not in stance:
+                self.anchors[side] = position + rotation @ relative
+        return self._assemble(
+            sensors, np.asarray(position), np.asarray(linear), tuple(stance), omega
+        )
+
+    def _assemble(
+        self,
+        sensors: Sensors,
+        position: FloatArray,
+        linear: FloatArray,
+        stance: tuple[str, ...],
+        omega: FloatArray | None = None,
+    ) -> BaseState:
+        model = self.robot.pinocchio
+        quaternion = pin.Quaternion(self.rotation).coeffs()
+        q = self.robot.configuration(
+            np.asarray(sensors.joint_positions_rad, dtype=float), position, quaternion
+        )
+        v = np.zeros(model.nv)
+        v[:3] = linear
+        v[3:6] = omega if omega is not None else np.zeros(3)
+        v[6:] = sensors.joint_velocities_rad_s
+        self.state = BaseState(q, v, stance)
+        return self.state

@@ -1,0 +1,178 @@
+"""`locate_contact_point`: where the line of action meets the link's surface (METHOD.md 3.4).
+
+The line of action crosses a link's mesh where the force enters it and where it leaves. A body
+can only be pushed at a surface whose outward normal opposes the force (the pushing side: the
+force enters there); a pull (a probe, a strap, a hand that grips) acts where the force leaves
+it, its normal along the force. So the kind of contact picks the crossing: the first crossing
+along the force that the force enters, for a push; the last it leaves, for a pull. When the line
+misses the link's mesh (the link found is the parent of the one touched, its joint blind to the
+force's lever), the joined meshes of the link and of its subtree are tried, placed at the
+current configuration.
+
+The meshes are the robot description's visual meshes (`pinocchio.buildGeomFromUrdf`, read by
+trimesh), each in its joint's frame, read once per link.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal, cast
+
+import numpy as np
+import pinocchio as pin
+import trimesh
+from numpy.typing import NDArray
+
+from exobench.errors import RobotModelError
+from exobench.estimation.contact.line_of_action import LineOfAction
+from exobench.robot.geometry import load_geometry
+from exobench.robot.model import RobotModel
+
+FloatArray = NDArray[np.float64]
+
+ContactKind = Literal["push", "pull"]
+
+RAY_REACH_M = 3.0
+"""How far back along the line the ray starts: beyond any humanoid's extent [m]."""
+
+
+@dataclass(frozen=True)
+class ContactPoint:
+    """A located contact.
+
+    Attributes:
+        link: The link whose surface was hit.
+        point_m: The contact point, world axes [m].
+        normal: The surface's outward normal there [-].
+        on_subtree: Whether the line missed the searched link's mesh and hit one of its
+            subtree's (``link`` then names the one hit).
+    """
+
+    link: str
+    point_m: FloatArray
+    normal: FloatArray
+    on_subtree: bool
+
+
+class LinkMeshes:
+    """The robot's visual meshes by link, each in its joint's frame (read on first use).
+
+    Args:
+        robot: The robot model.
+
+    Raises:
+        RobotModelError: If the description has no visual geometry.
+    """
+
+    def __init__(self, robot: RobotModel) -> None:
+        model = robot.pinocchio
+        geometry = load_geometry(robot, pin.GeometryType.VISUAL)
+        self.robot = robot
+        self._objects: dict[int, list[pin.GeometryObject]] = {}
+        for item in geometry.geometryObjects:
+            self._objects.setdefault(int(item.parentJoint), []).append(item)
+        self._meshes: dict[int, trimesh.Trimesh | None] = {}
+        self._links = {
+            int(frame.parentJoint): str(frame.name)
+            for frame in reversed(list(model.frames))
+            if frame.type == pin.FrameType.BODY
+        }
+
+    def link_of(self, joint: int) -> str:
+        """The link a joint carries (its first body frame)."""
+        return self._links.get(joint, str(self.robot.pinocchio.names[joint]))
+
+    def joint_mesh(self, joint: int) -> trimesh.Trimesh | None:
+        """The meshes a joint carries, joined, in its frame (None: it carries none)."""
+        if joint not in self._meshes:
+            parts = []
+            for item in self._objects.get(joint, []):
+                if not item.meshPath:
+                    continue
+                try:
+                    mesh = cast(trimesh.Trimesh, trimesh.load(item.meshPath, force="mesh"))
+                except Exception as error:  # trimesh raises many kinds; all mean "unreadable"
+                    raise RobotModelError(f"cannot read mesh {item.meshPath}: {error}") from None
+                scale = np.eye(4)
+                scale[:3, :3] = np.diag(np.asarray(item.meshScale, dtype=float))
+                mesh.apply_transform(item.placement.homogeneous @ scale)
+                parts.append(mesh)
+            joined = trimesh.util.concatenate(parts) if parts else None
+            self._meshes[joint] = cast(trimesh.Trimesh | None, joined)
+        return self._meshes[joint]
+
+
+def _crossings(
+    mesh: trimesh.Trimesh, origin: FloatArray, direction: FloatArray
+) -> tuple[FloatArray, NDArray[np.int_], FloatArray, FloatArray]:
+    """Where a ray crosses a mesh: points, triangles, outward normals, distances along it."""
+    points, _, triangles = mesh.ray.intersects_location(
+        origin[None], direction[None], multiple_hits=True
+    )
+    normals = mesh.face_normals[triangles] if len(triangles) else np.zeros((0, 3))
+    distances = (points - origin) @ direction if len(points) else np.zeros(0)
+    return np.asarray(points), np.asarray(triangles), np.asarray(normals), np.asarray(distances)
+
+
+def _pick(
+    normals: FloatArray, distances: FloatArray, direction: FloatArray, kind: ContactKind
+) -> int | None:
+    """The crossing a contact of ``kind`` acts at (None: no crossing on that side)."""
+    facing = normals @ direction
+    order = np.argsort(distances)
+    if kind == "push":
+        chosen = [k for k in order if facing[k] < 0.0]
+        return int(chosen[0]) if chosen else None
+    chosen = [k for k in order if facing[k] > 0.0]
+    return int(chosen[-1]) if chosen else None
+
+
+def locate_contact_point(
+    meshes: LinkMeshes,
+    data: pin.Data,
+    q: FloatArray,
+    line: LineOfAction,
+    kind: ContactKind = "push",
+) -> ContactPoint | None:
+    """The contact point of a line of action on its link's surface (or its subtree's).
+
+    Args:
+        meshes: The robot's link meshes.
+        data: The model's data (work space).
+        q: The configuration (the base state's estimate).
+        line: The line of action (world axes).
+        kind: ``push`` (the force enters the surface there) or ``pull`` (it leaves it).
+
+    Returns:
+        The point, or None when the line misses the link and its subtree.
+    """
+    robot = meshes.robot
+    model = robot.pinocchio
+    pin.forwardKinematics(model, data, q)
+    joint = int(model.frames[robot.frame_id(line.link)].parentJoint)
+    start = line.point_m - RAY_REACH_M * line.direction
+    # The link's own mesh first, then those of its subtree (each crossed in its joint's frame,
+    # where its triangles' search tree is built once).
+    for joints, on_subtree in (([joint], False), (list(model.subtrees[joint])[1:], True)):
+        points: list[FloatArray] = []
+        normals: list[FloatArray] = []
+        distances: list[float] = []
+        owners: list[int] = []
+        for carrier in joints:
+            mesh = meshes.joint_mesh(int(carrier))
+            if mesh is None:
+                continue
+            placement = data.oMi[int(carrier)]
+            local = placement.rotation.T @ line.direction
+            hits, _, faces, along = _crossings(mesh, placement.actInv(start), local)
+            points.extend(placement.act(p) for p in hits)
+            normals.extend(placement.rotation @ n for n in faces)
+            distances.extend(along)
+            owners.extend([int(carrier)] * len(hits))
+        if not points:
+            continue
+        k = _pick(np.array(normals), np.array(distances), line.direction, kind)
+        if k is not None:
+            link = line.link if not on_subtree else meshes.link_of(owners[k])
+            return ContactPoint(link, np.asarray(points[k]), np.asarray(normals[k]), on_subtree)
+    return None

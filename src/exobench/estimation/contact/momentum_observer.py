@@ -1,0 +1,101 @@
+"""`GeneralizedMomentumObserver`: the unexpected external forces on every row of the dynamics.
+
+METHOD.md Chapter 3.1, the momentum-observer form. With ``p = M(q) v`` the generalized momentum,
+the dynamics ``M v̇ + C v + g = Sᵀτ + Σ J_fᵀ F_f + τ_ext`` and ``Ṁ = C + Cᵀ`` give
+
+    ṗ = Sᵀτ + Σ J_fᵀ F_f + Cᵀ(q, v) v − g(q) + τ_ext,
+
+so the residual ``r = K (p − ∫ (Sᵀτ + Σ J_fᵀ F_f + Cᵀv − g + r) dt)`` obeys ``ṙ = K (τ_ext − r)``:
+``τ_ext`` low-passed at ``K`` [1/s], without joint accelerations. ``F_f`` are the foot F/T
+sensors' wrenches (the ground on the robot, in the sensor frame about its origin) and ``J_f``
+their frames' LOCAL Jacobians; ``τ`` the joint torque sensors. The base rows (the free flyer's
+six, which no motor drives) are the external wrench at the base: force in base axes and moment
+about the base origin (`base_wrench_world` turns them to world axes). Discretely, over a period
+``Δt`` with the inputs averaged over its two ends,
+
+    r[k+1] = e^{−KΔt} r[k] + (1 − e^{−KΔt}) ((p[k+1] − p[k]) / Δt − ū),
+
+with ``u = Sᵀτ + Σ J_fᵀF_f + Cᵀv − g``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+
+from exobench.errors import InvalidParameterError
+from exobench.robot.interface import Sensors
+from exobench.robot.model import RobotModel
+
+FloatArray = NDArray[np.float64]
+
+
+class GeneralizedMomentumObserver:
+    """Estimates the external generalized force ``τ_ext`` (all rows) from the robot's sensors.
+
+    Args:
+        robot: The robot model (free-flyer base; loads it carries included as point masses).
+        gain_per_s: Observer gain ``K`` [1/s].
+    """
+
+    def __init__(self, robot: RobotModel, gain_per_s: float = 50.0) -> None:
+        if gain_per_s <= 0:
+            raise InvalidParameterError("the observer gain [1/s] must be positive")
+        self.robot = robot
+        self.gain_per_s = gain_per_s
+        model = robot.pinocchio
+        self.data = model.createData()
+        self.sensor_frames = {
+            side: robot.frame_id(robot.frame_name(f"{side}_ft_sensor")) for side in robot.soles
+        }
+        self.residual = np.zeros(model.nv)
+        self._momentum = np.zeros(model.nv)
+        self._input = np.zeros(model.nv)
+        self._time_s = 0.0
+
+    def _terms(
+        self, q: FloatArray, v: FloatArray, sensors: Sensors
+    ) -> tuple[FloatArray, FloatArray]:
+        """``p = M v`` and ``u = Sᵀτ + Σ J_fᵀF_f + Cᵀv − g`` at a state and a reading."""
+        model, data = self.robot.pinocchio, self.data
+        mass = pin.crba(model, data, q)
+        mass = np.triu(mass) + np.triu(mass, 1).T
+        coriolis = pin.computeCoriolisMatrix(model, data, q, v)
+        gravity = pin.computeGeneralizedGravity(model, data, q)
+        u = coriolis.T @ v - gravity
+        u[self.robot.base_dofs :] += sensors.joint_torques_Nm
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        for side, frame in self.sensor_frames.items():
+            wrench = sensors.foot_wrenches.get(side)
+            if wrench is None:
+                continue
+            jacobian = pin.getFrameJacobian(model, data, frame, pin.ReferenceFrame.LOCAL)
+            u += jacobian.T @ np.concatenate([wrench.force_N, wrench.moment_Nm])
+        return mass @ v, u
+
+    def reset(self, q: FloatArray, v: FloatArray, sensors: Sensors) -> FloatArray:
+        """Start at a state: the residual at zero (no contact assumed at the start)."""
+        self._momentum, self._input = self._terms(q, v, sensors)
+        self._time_s = sensors.time_s
+        self.residual = np.zeros(self.robot.pinocchio.nv)
+        return self.residual
+
+    def step(self, q: FloatArray, v: FloatArray, sensors: Sensors) -> FloatArray:
+        """Take the state and the reading at the end of a period; the residual ``≈ τ_ext``."""
+        dt = sensors.time_s - self._time_s
+        momentum, u = self._terms(q, v, sensors)
+        if dt > 0:
+            decay = math.exp(-self.gain_per_s * dt)
+            rate = (momentum - self._momentum) / dt
+            self.residual = decay * self.residual + (1.0 - decay) * (rate - 0.5 * (u + self._input))
+        self._momentum, self._input, self._time_s = momentum, u, sensors.time_s
+        return self.residual
+
+    def base_wrench_world(self, q: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The base rows as a world wrench: force [N], moment about the base origin [N·m]."""
+        rotation = pin.Quaternion(q[3:7]).toRotationMatrix()
+        return rotation @ self.residual[:3], rotation @ self.residual[3:6]

@@ -1,0 +1,145 @@
+"""Which link is touched, along which line and where, against the simulator's truth (a standing
+JVRC-1 pulled and pushed by a probe) and against an analytic case."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from exobench.errors import InvalidParameterError
+from exobench.estimation.contact.contact_link import ContactLinkSearch, calibrate_joint_thresholds
+from exobench.estimation.contact.contact_point import LinkMeshes, locate_contact_point
+from exobench.estimation.contact.line_of_action import compute_line_of_action
+from exobench.robot.standing_posture import solve_standing_posture
+from tests.estimation.contact_scenarios import ELBOW_PULL, estimate, pull, run_contact_scenario
+
+
+@pytest.fixture(scope="module")
+def meshes(jvrc):
+    return LinkMeshes(jvrc)
+
+
+def _surface_point(jvrc, meshes, link, outward_in_joint):
+    """A point on ``link``'s mesh (link frame) and its outward normal (world, standing)."""
+    model = jvrc.pinocchio
+    frame = model.frames[jvrc.frame_id(link)]
+    mesh = meshes.joint_mesh(int(frame.parentJoint))
+    direction = np.asarray(outward_in_joint, dtype=float)
+    direction /= np.linalg.norm(direction)
+    hits, _, triangles = mesh.ray.intersects_location([mesh.centroid], [direction])
+    k = int(np.argmax((hits - mesh.centroid) @ direction))
+    data = jvrc.create_data()
+    pin.forwardKinematics(model, data, solve_standing_posture(jvrc).q)
+    normal = data.oMi[frame.parentJoint].rotation @ mesh.face_normals[triangles[k]]
+    return tuple(frame.placement.actInv(hits[k])), tuple(normal)
+
+
+def _estimate(run):
+    """Residuals and base forces along the run; thresholds from its contact-free start."""
+    rows = [(e.time_s, e.q, e.residual, e.force_N) for e in estimate(run)]
+    free = np.array([r[6:] for t, _, r, _ in rows if 0.1 < t < 0.75])
+    # The estimator's world is set between the soles; the simulator's is elsewhere.
+    offset = run.run.truth[0, 1:4] - rows[0][1][:3]
+    return rows, calibrate_joint_thresholds(free), offset
+
+
+def _located(run, meshes, kind):
+    rows, thresholds, offset = _estimate(run)
+    search = ContactLinkSearch(run.robot, thresholds)
+    data = run.robot.create_data()
+    found = []
+    for time_s, q, residual, force in rows:
+        if 1.0 < time_s < 1.8:
+            links = search.find(residual[6:])
+            assert len(links) == 1, (time_s, links)
+            line = compute_line_of_action(run.robot, data, q, residual, force, links[0])
+            point = locate_contact_point(meshes, data, q, line, kind)
+            truth = run.truth_at(time_s, ["probe_px_m", "probe_py_m", "probe_pz_m"]) - offset
+            found.append((links[0], line.distance_to(truth), point, truth))
+    return found
+
+
+def test_a_pull_off_the_elbow_axis_is_found_on_the_elbow_link(jvrc, meshes):
+    for link, distance, _, _ in _located(run_contact_scenario((ELBOW_PULL,), 2.2), meshes, "pull"):
+        assert link == "L_ELBOW_P_S"
+        assert distance < 0.005
+
+
+def test_a_pull_along_the_elbow_axis_is_placed_on_the_elbow_through_the_subtree(jvrc, meshes):
+    """The force parallel to the elbow's axis gives it no torque: the search finds the joint
+    above (the thesis's blame on the shoulder); the line then misses the shoulder's mesh and
+    meets the elbow's."""
+    point, normal = _surface_point(jvrc, meshes, "L_ELBOW_P_S", (0.2, 1.0, 0.0))
+    probe = pull("probe", "L_ELBOW_P_S", 25.0, 0.8, 1.8, point_in_link_m=point, direction=normal)
+    for link, distance, located, truth in _located(
+        run_contact_scenario((probe,), 2.2), meshes, "pull"
+    ):
+        assert link == "L_SHOULDER_Y_S"
+        assert distance < 0.005
+        assert located is not None and located.on_subtree and located.link == "L_ELBOW_P_S"
+        assert np.linalg.norm(located.point_m - truth) < 0.005
+
+
+def test_a_push_on_the_back_of_the_trunk_is_placed_where_it_enters(jvrc, meshes):
+    """A push along the waist roll's axis gives that joint no torque: the search finds the
+    waist pitch's link, and the line meets the trunk's surface in its subtree."""
+    point, normal = _surface_point(jvrc, meshes, "WAIST_R_S", (-1.0, 0.0, 0.3))
+    inwards = tuple(-np.asarray(normal))
+    probe = pull("probe", "WAIST_R_S", 20.0, 0.8, 1.8, point_in_link_m=point, direction=inwards)
+    for link, distance, located, truth in _located(
+        run_contact_scenario((probe,), 2.2), meshes, "push"
+    ):
+        assert link in ("WAIST_R_S", "WAIST_P_S")
+        # Measured 6 mm on average, 11 mm at worst (the sway right after the push).
+        assert distance < 0.015
+        assert located is not None and located.link == "WAIST_R_S"
+        assert np.linalg.norm(located.point_m - truth) < 0.015
+
+
+def test_the_line_of_action_of_an_exact_force_passes_through_its_point(jvrc):
+    """Analytic: the generalized force of a known force at a known point on the forearm."""
+    model, data = jvrc.pinocchio, jvrc.create_data()
+    rng = np.random.default_rng(0)
+    q = solve_standing_posture(jvrc).q.copy()
+    q[7:] += rng.normal(0.0, 0.1, model.nq - 7)
+    frame = jvrc.frame_id("R_ELBOW_P_S")
+    pin.framesForwardKinematics(model, data, q)
+    placement = data.oMf[frame]
+    point = placement.act(np.array([0.02, -0.03, -0.12]))
+    force = np.array([5.0, -12.0, 7.0])
+    jacobian = pin.computeFrameJacobian(
+        model, data, q, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    )
+    moment = np.cross(point - placement.translation, force)
+    residual = jacobian.T @ np.concatenate([force, moment])
+    line = compute_line_of_action(jvrc, data, q, residual, force, "R_ELBOW_P_S")
+    assert line.distance_to(point) < 1e-9
+    np.testing.assert_allclose(line.moment_Nm, moment, atol=1e-9)
+    np.testing.assert_allclose(line.direction, force / np.linalg.norm(force), atol=1e-12)
+    with pytest.raises(InvalidParameterError):
+        compute_line_of_action(jvrc, data, q, residual, np.zeros(3), "R_ELBOW_P_S")
+
+
+def test_the_search_takes_the_most_distal_joint_over_its_threshold(jvrc):
+    search = ContactLinkSearch(jvrc, np.full(jvrc.n_joints, 0.5))
+    torques = np.zeros(jvrc.n_joints)
+    assert search.find(torques) == ()
+    for name in ("WAIST_Y", "L_SHOULDER_P", "L_SHOULDER_R", "L_ELBOW_P"):
+        torques[jvrc.joint_index(name)] = 2.0
+    assert search.find(torques) == ("L_ELBOW_P_S",)
+    # A second contact on the other arm's branch is a second link.
+    torques[jvrc.joint_index("R_SHOULDER_P")] = 2.0
+    assert search.find(torques) == ("L_ELBOW_P_S", "R_SHOULDER_P_S")
+    with pytest.raises(InvalidParameterError):
+        ContactLinkSearch(jvrc, np.zeros(jvrc.n_joints))
+
+
+def test_thresholds_come_from_each_joints_own_residual():
+    residuals = np.array([[0.01, -0.5, 0.0], [0.02, 0.4, 0.0]])
+    thresholds = calibrate_joint_thresholds(residuals, margin=2.0, floor_Nm=0.1)
+    np.testing.assert_allclose(thresholds, [0.1, 1.0, 0.1])
+    with pytest.raises(InvalidParameterError):
+        calibrate_joint_thresholds(np.zeros((0, 3)))
+    with pytest.raises(InvalidParameterError):
+        calibrate_joint_thresholds(np.array([[np.nan, 0.0, 0.0]]))

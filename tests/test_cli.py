@@ -121,7 +121,7 @@ def test_existing_output_is_refused(tmp_path, capsys):
 
 
 @pytest.mark.parametrize(
-    "experiment", ["stand", "hold", "run", "evaluate", "validate", "calibrate"]
+    "experiment", ["stand", "hold", "run", "evaluate", "validate", "calibrate", "contact"]
 )
 def test_config_schema_is_json(capsys, experiment):
     assert main(["config-schema", experiment]) == 0
@@ -140,5 +140,7 @@ def test_bench_writes_the_figures(tmp_path, capsys):
         "pinocchio_rnea_us",
         "stand_realtime_factor",
         "retarget_frames_per_s",
+        "contact_step_us",
+        "contact_free_step_us",
     ):
         assert figures[key] > 0

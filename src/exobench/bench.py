@@ -167,6 +167,32 @@ def retarget_frames_per_s(repeats: int = 3) -> dict[str, float]:
     }
 
 
+def contact_step_us() -> dict[str, float]:
+    """Time of one `ContactEstimator.step` [µs], with and without a contact (median).
+
+    The thesis's elbow pull: with the contact on, a step also searches the link, fits the line
+    of action and crosses it with the mesh.
+    """
+    from exobench.estimation.contact.contact_estimator import ContactEstimator
+    from exobench.experiments.contact_run import ContactScenarioConfig, contact_scenario_run
+
+    config = ContactScenarioConfig()
+    robot, thresholds, _, monitor = contact_scenario_run(config)
+    estimator = ContactEstimator(robot, thresholds, config.estimator)
+    estimator.reset(monitor.readings[0])
+    free: list[float] = []
+    touched: list[float] = []
+    with threadpool_limits(limits=1):
+        for reading in monitor.readings[1:]:
+            start = time.perf_counter()
+            estimate = estimator.step(reading)
+            (touched if estimate.line is not None else free).append(time.perf_counter() - start)
+    return {
+        "contact_step_us": float(np.median(touched)) * 1e6 if touched else float("nan"),
+        "contact_free_step_us": float(np.median(free)) * 1e6 if free else float("nan"),
+    }
+
+
 def run_bench() -> dict[str, Any]:
     """All figures, with the machine they were measured on."""
     return {
@@ -186,5 +212,6 @@ def run_bench() -> dict[str, Any]:
         **control_step_us(),
         "vector_field_query_us": vector_field_query_us(),
         **retarget_frames_per_s(),
+        **contact_step_us(),
         **demo_timing(),
     }

@@ -256,6 +256,33 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_contact(args: argparse.Namespace) -> int:
+    from exobench.experiments.contact_run import ContactScenarioConfig, run_contact
+    from exobench.io.config_file import load_config
+    from exobench.io.run_directory import check_new_run_directory
+
+    config = (
+        load_config(ContactScenarioConfig, args.config) if args.config else ContactScenarioConfig()
+    )
+    check_new_run_directory(args.out, args.overwrite, _inputs(args))
+    summary = run_contact(config, args.out, overwrite=args.overwrite, show_progress=not args.quiet)
+
+    def shown(value: float | None, scale: float, unit: str) -> str:
+        return "none" if value is None else f"{scale * value:.1f} {unit}"
+
+    accuracy = summary["link_accuracy"]
+    print(
+        f"{summary['probe']} on {summary['link']}: detected after "
+        f"{shown(summary['detection_latency_s'], 1000, 'ms')}, force error "
+        f"{shown(summary['force_error_N'], 1, 'N')} (median), link right "
+        f"{'none' if accuracy is None else f'{100 * accuracy:.0f} %'} of the contact time, "
+        f"point error {shown(summary['point_error_median_m'], 1000, 'mm')} (median), "
+        f"false detections {shown(summary['false_positive_s'], 1000, 'ms')}"
+    )
+    print(f"summary: {args.out / 'summary.json'}; figures: force.png, where.png")
+    return 0
+
+
 def _cmd_report(args: argparse.Namespace) -> int:
     from exobench.evaluation.evaluate import rebuild_report
 
@@ -284,6 +311,7 @@ def _cmd_config_schema(args: argparse.Namespace) -> int:
     from exobench.evaluation.config import EvaluationConfig
     from exobench.evaluation.validation import ValidationConfig
     from exobench.experiments.calibration import CalibrationConfig
+    from exobench.experiments.contact_run import ContactScenarioConfig
     from exobench.experiments.hold_config import HoldConfig
     from exobench.experiments.lift_config import LiftRunConfig
     from exobench.experiments.stand import StandConfig
@@ -296,6 +324,7 @@ def _cmd_config_schema(args: argparse.Namespace) -> int:
         "evaluate": EvaluationConfig,
         "validate": ValidationConfig,
         "calibrate": CalibrationConfig,
+        "contact": ContactScenarioConfig,
     }
     print(json.dumps(schemas[args.experiment].model_json_schema(), indent=2))
     return 0
@@ -545,6 +574,23 @@ def build_parser() -> argparse.ArgumentParser:
     calibrate.add_argument("--quiet", action="store_true", help="no progress bar")
     calibrate.set_defaults(handler=_cmd_calibrate)
 
+    contact = commands.add_parser(
+        "contact",
+        help="a probe touches the standing robot; detect, measure and locate it from its sensors",
+        description="Stand the robot untouched (the contact-free run the per-joint thresholds "
+        "come from), then with a probe pushing or pulling one of its links; the contact "
+        "estimator (momentum observer, link search, line of action, point on the mesh) runs on "
+        "every reading and is compared with the probe's truth. Writes config.yaml, contact.csv, "
+        "thresholds.csv, summary.json, force.png and where.png.",
+    )
+    contact.add_argument(
+        "config", type=Path, nargs="?", help="a YAML contact scenario (see config-schema contact)"
+    )
+    contact.add_argument("--out", type=Path, required=True, help="run directory to create")
+    contact.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
+    contact.add_argument("--quiet", action="store_true", help="no progress bar")
+    contact.set_defaults(handler=_cmd_contact)
+
     human = commands.add_parser("human", help="Chapter 2: mocap and EMG of a person lifting")
     human_commands = human.add_subparsers(dest="human_command", metavar="COMMAND")
     human_commands.required = True
@@ -622,7 +668,7 @@ def build_parser() -> argparse.ArgumentParser:
         "experiment",
         nargs="?",
         default="stand",
-        choices=["stand", "hold", "run", "evaluate", "validate", "calibrate"],
+        choices=["stand", "hold", "run", "evaluate", "validate", "calibrate", "contact"],
     )
     schema.set_defaults(handler=_cmd_config_schema)
     return parser

@@ -1,0 +1,136 @@
+"""`ContactEstimator`: the contact pipeline of METHOD.md Chapter 3 in one ``reset``/``step`` object.
+
+Per reading: the base state (`BaseStateEstimator`), the generalized-momentum observer's residual
+(`GeneralizedMomentumObserver`), detection on the base force (`ContactDetector`); while a contact
+is on, the touched link (`ContactLinkSearch`), the line of action (`compute_line_of_action`) and
+the contact point on the mesh (`locate_contact_point`). One contact at a time: the base force is
+the sum of all contacts, so several at once need the search over several links and forces that
+is not built yet.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from pydantic import Field
+
+from exobench.estimation.contact.base_state import BaseStateConfig, BaseStateEstimator
+from exobench.estimation.contact.contact_detector import ContactDetector, ContactDetectorConfig
+from exobench.estimation.contact.contact_link import ContactLinkSearch
+from exobench.estimation.contact.contact_point import (
+    ContactKind,
+    ContactPoint,
+    LinkMeshes,
+    locate_contact_point,
+)
+from exobench.estimation.contact.line_of_action import LineOfAction, compute_line_of_action
+from exobench.estimation.contact.momentum_observer import GeneralizedMomentumObserver
+from exobench.io.config_file import StrictConfig
+from exobench.robot.interface import Sensors
+from exobench.robot.model import RobotModel
+
+FloatArray = NDArray[np.float64]
+
+
+class ContactEstimatorConfig(StrictConfig):
+    """The contact estimator's settings.
+
+    Attributes:
+        observer_gain_per_s: The momentum observer's gain ``K`` [1/s].
+        detector: Detection thresholds.
+        base_state: The base state's gains.
+        kind: What touches the robot: ``push`` (a body against the surface) or ``pull`` (a
+            probe, a strap or a hand that grips): which crossing of the mesh is the point.
+        threshold_margin: Factor on each joint's largest contact-free residual [-].
+        threshold_floor_Nm: Least joint threshold [N·m].
+    """
+
+    observer_gain_per_s: float = Field(default=50.0, gt=0.0, le=1000.0)
+    detector: ContactDetectorConfig = ContactDetectorConfig()
+    base_state: BaseStateConfig = BaseStateConfig()
+    kind: ContactKind = "push"
+    threshold_margin: float = Field(default=1.5, ge=1.0)
+    threshold_floor_Nm: float = Field(default=0.15, gt=0.0)
+
+
+@dataclass(frozen=True)
+class ContactEstimate:
+    """What the estimator says at one reading.
+
+    Attributes:
+        time_s: The reading's time [s].
+        in_contact: Whether a contact is detected.
+        force_N: The base rows' external force, world axes [N] (also without a contact).
+        links: The links the search names (empty without a contact).
+        line: The line of action (None without a contact).
+        point: The contact point (None without a contact, or where the line misses).
+        q: The base state's configuration.
+    """
+
+    time_s: float
+    in_contact: bool
+    force_N: FloatArray
+    links: tuple[str, ...]
+    line: LineOfAction | None
+    point: ContactPoint | None
+    q: FloatArray
+
+    @property
+    def link(self) -> str | None:
+        """The touched link: the point's (it may lie in the searched link's subtree)."""
+        if self.point is not None:
+            return self.point.link
+        return self.links[0] if self.links else None
+
+
+class ContactEstimator:
+    """Detects, measures and locates a contact on the robot from its sensors.
+
+    Args:
+        robot: The robot model.
+        thresholds_Nm: Per-joint thresholds of the link search [N·m]
+            (`calibrate_joint_thresholds` on a contact-free run).
+        config: The settings.
+        meshes: The robot's link meshes (read from its description when None).
+    """
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        thresholds_Nm: FloatArray,
+        config: ContactEstimatorConfig | None = None,
+        meshes: LinkMeshes | None = None,
+    ) -> None:
+        self.config = config or ContactEstimatorConfig()
+        c = self.config
+        self.robot = robot
+        self.base = BaseStateEstimator(robot, c.base_state)
+        self.observer = GeneralizedMomentumObserver(robot, c.observer_gain_per_s)
+        self.detector = ContactDetector(c.detector)
+        self.search = ContactLinkSearch(robot, thresholds_Nm)
+        self.meshes = meshes or LinkMeshes(robot)
+        self.data = robot.create_data()
+
+    def reset(self, sensors: Sensors) -> ContactEstimate:
+        """Start from a reading (no contact at the start)."""
+        state = self.base.reset(sensors)
+        self.observer.reset(state.q, state.v, sensors)
+        self.detector.reset()
+        return ContactEstimate(sensors.time_s, False, np.zeros(3), (), None, None, state.q)
+
+    def step(self, sensors: Sensors) -> ContactEstimate:
+        """Take a reading; the contact at its time."""
+        state = self.base.step(sensors)
+        residual = self.observer.step(state.q, state.v, sensors)
+        force, _ = self.observer.base_wrench_world(state.q)
+        detection = self.detector.step(sensors.time_s, force)
+        if not detection.in_contact:
+            return ContactEstimate(sensors.time_s, False, force, (), None, None, state.q)
+        links = self.search.find(residual[self.robot.base_dofs :])
+        if not links or detection.strength_N < 1e-6:
+            return ContactEstimate(sensors.time_s, True, force, links, None, None, state.q)
+        line = compute_line_of_action(self.robot, self.data, state.q, residual, force, links[0])
+        point = locate_contact_point(self.meshes, self.data, state.q, line, self.config.kind)
+        return ContactEstimate(sensors.time_s, True, force, links, line, point, state.q)

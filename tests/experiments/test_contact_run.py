@@ -1,0 +1,63 @@
+"""`exobench contact`: the thesis's elbow pull run end to end, its figures against the truth."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from exobench.cli import main
+
+
+@pytest.mark.slow
+def test_the_thesis_elbow_pull_is_detected_measured_and_located(tmp_path):
+    out = tmp_path / "contact"
+    assert main(["contact", "--out", str(out), "--quiet"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert not summary["fell"]
+    assert summary["link"] == "L_ELBOW_P_S"
+    assert summary["contacts"][0]["truth_link"] == "L_ELBOW_P_S"
+    # Measured: 45 ms, 0.2 N, 97 %, 2.1 mm, no false detection (docs/contact.md).
+    assert summary["detection_latency_s"] < 0.06
+    assert summary["force_error_N"] < 0.5
+    assert summary["link_accuracy"] > 0.9
+    assert summary["point_error_median_m"] < 0.005
+    assert summary["false_positive_s"] == 0.0
+    for name in ("config.yaml", "contact.csv", "thresholds.csv", "force.png", "where.png"):
+        assert (out / name).is_file(), name
+    # The resolved config runs again.
+    again = tmp_path / "again"
+    assert main(["contact", str(out / "config.yaml"), "--out", str(again), "--quiet"]) == 0
+    assert json.loads((again / "summary.json").read_text()) == summary
+
+
+def test_a_bad_contact_config_is_one_line_and_writes_nothing(tmp_path, capsys):
+    config = tmp_path / "bad.yaml"
+    config.write_text("probe: {link: L_ELBOW_P_S, profile: []}\n", encoding="utf-8")
+    out = tmp_path / "never"
+    assert main(["contact", str(config), "--out", str(out)]) == 2
+    assert not out.exists()
+    error = capsys.readouterr().err.strip().splitlines()
+    assert len(error) == 1 and "profile" in error[0]
+    config.write_text("sim: {fixed_base: true}\n", encoding="utf-8")
+    assert main(["contact", str(config), "--out", str(out)]) == 2
+    assert not out.exists()
+    assert "standing on its soles" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "name", ["contact_left_elbow", "contact_right_elbow_moving", "contact_trunk_push"]
+)
+def test_the_shipped_scenarios_touch_their_links_surface(jvrc, name):
+    """Each example's probe acts at a point of its link's surface (within 1 mm of the mesh)."""
+    import numpy as np
+
+    from exobench.estimation.contact.contact_point import LinkMeshes
+    from exobench.experiments.contact_run import ContactScenarioConfig
+    from exobench.io.config_file import load_config
+
+    config = load_config(ContactScenarioConfig, Path("examples") / f"{name}.yaml")
+    frame = jvrc.pinocchio.frames[jvrc.frame_id(config.probe.link)]
+    mesh = LinkMeshes(jvrc).joint_mesh(int(frame.parentJoint))
+    point = frame.placement.act(np.asarray(config.probe.point_in_link_m))
+    _, distance, _ = mesh.nearest.on_surface(point[None])
+    assert distance[0] < 1e-3

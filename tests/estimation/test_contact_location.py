@@ -139,6 +139,13 @@ def test_thresholds_come_from_each_joints_own_residual():
     residuals = np.array([[0.01, -0.5, 0.0], [0.02, 0.4, 0.0]])
     thresholds = calibrate_joint_thresholds(residuals, margin=2.0, floor_Nm=0.1)
     np.testing.assert_allclose(thresholds, [0.1, 1.0, 0.1])
+    # A joint's friction holds torque without showing in a quiet stance: it raises the floor.
+    with_friction = calibrate_joint_thresholds(
+        residuals, margin=2.0, floor_Nm=0.1, friction_Nm=np.array([1.0, 0.2, 0.0])
+    )
+    np.testing.assert_allclose(with_friction, [1.1, 1.0, 0.1])
+    with pytest.raises(InvalidParameterError):
+        calibrate_joint_thresholds(residuals, friction_Nm=np.ones(2))
     with pytest.raises(InvalidParameterError):
         calibrate_joint_thresholds(np.zeros((0, 3)))
     with pytest.raises(InvalidParameterError):

@@ -16,10 +16,10 @@ def test_the_thesis_elbow_pull_is_detected_measured_and_located(tmp_path):
     assert not summary["fell"]
     assert summary["link"] == "L_ELBOW_P_S"
     assert summary["contacts"][0]["truth_link"] == "L_ELBOW_P_S"
-    # Measured: 45 ms, 0.2 N, 97 %, 2.1 mm, no false detection (docs/contact.md).
-    assert summary["detection_latency_s"] < 0.06
+    # Measured: 15 ms, 0.2 N, 99 %, 1.7 mm, no false detection (docs/contact.md).
+    assert summary["detection_latency_s"] <= 0.02
     assert summary["force_error_N"] < 0.5
-    assert summary["link_accuracy"] > 0.9
+    assert summary["link_accuracy"] >= 0.95
     assert summary["point_error_median_m"] < 0.005
     assert summary["false_positive_s"] == 0.0
     for name in ("config.yaml", "contact.csv", "thresholds.csv", "force.png", "where.png"):
@@ -28,6 +28,25 @@ def test_the_thesis_elbow_pull_is_detected_measured_and_located(tmp_path):
     again = tmp_path / "again"
     assert main(["contact", str(out / "config.yaml"), "--out", str(again), "--quiet"]) == 0
     assert json.loads((again / "summary.json").read_text()) == summary
+
+
+@pytest.mark.slow
+def test_the_thesis_elbow_pull_under_friction_and_torque_noise_meets_the_issues_bounds(tmp_path):
+    """Issue 15's bounds: detected within 20 ms, force within 1 N, the elbow (not the shoulder)
+    for 95 % of the contact, the point within 1 cm (median)."""
+    out = tmp_path / "hrp4"
+    config = "examples/contact_left_elbow_hrp4.yaml"
+    assert main(["contact", config, "--out", str(out), "--quiet"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["detection_latency_s"] <= 0.02
+    assert summary["force_error_N"] <= 1.0
+    assert summary["link_accuracy"] >= 0.95
+    assert summary["point_error_median_m"] <= 0.01
+    assert summary["false_positive_s"] == 0.0
+    # The friction raised the thresholds: the elbow's own is above its 1 N·m.
+    thresholds = (out / "thresholds.csv").read_text().splitlines()
+    elbow = next(line for line in thresholds if line.startswith("L_ELBOW_P,"))
+    assert float(elbow.split(",")[1]) > 1.0
 
 
 def test_a_bad_contact_config_is_one_line_and_writes_nothing(tmp_path, capsys):
@@ -45,7 +64,13 @@ def test_a_bad_contact_config_is_one_line_and_writes_nothing(tmp_path, capsys):
 
 
 @pytest.mark.parametrize(
-    "name", ["contact_left_elbow", "contact_right_elbow_moving", "contact_trunk_push"]
+    "name",
+    [
+        "contact_left_elbow",
+        "contact_left_elbow_hrp4",
+        "contact_right_elbow_moving",
+        "contact_trunk_push",
+    ],
 )
 def test_the_shipped_scenarios_touch_their_links_surface(jvrc, name):
     """Each example's probe acts at a point of its link's surface (within 1 mm of the mesh)."""

@@ -5,8 +5,9 @@ contact-free run the link search's per-joint thresholds are calibrated from,
 `calibrate_joint_thresholds`), then it stands with the probe on it while the `ContactEstimator`
 runs on every reading. The probe's truth (force and point, every physics step) gives the
 figures: the detection's latency (from the first instant the true force exceeds the detector's
-on-threshold), the time of detections with no true contact in them, the release's latency, the
-force's error, the share of the contact time the link is right, and the contact point's error.
+on-threshold), the time detected without a true contact (the release after one aside), the
+release's latency, the force's error, the share of the contact time the link is right, and the
+contact point's error.
 """
 
 from __future__ import annotations
@@ -62,6 +63,9 @@ class ContactScenarioConfig(StrictConfig):
         duration_s: Length of the probed run [s].
         calibration_s: Length of the contact-free run the thresholds come from [s].
         probe: What touches the robot (one probe: several at once are not estimated yet).
+        friction_from_calibration: Sweep the joints on a stand first (`exobench calibrate`)
+            and raise each joint's threshold to its identified Coulomb friction plus the
+            floor; the joints the sweep leaves alone (the fingers) take the largest identified.
         estimator: The estimator's settings.
         robot: The robot.
         sim: The simulated world (friction, noise, sensing).
@@ -70,6 +74,7 @@ class ContactScenarioConfig(StrictConfig):
     duration_s: float = Field(default=3.5, gt=0.0, le=600.0)
     calibration_s: float = Field(default=1.5, ge=0.5, le=60.0)
     probe: ContactProbeConfig = THESIS_ELBOW_PULL
+    friction_from_calibration: bool = False
     estimator: ContactEstimatorConfig = ContactEstimatorConfig(kind="pull")
     robot: RobotConfig = RobotConfig()
     sim: SimConfig = SimConfig()
@@ -138,17 +143,22 @@ def contact_figures(
     if first.size:
         after = np.flatnonzero(detected & (times >= times[first[0]]))
         latency = float(times[after[0]] - times[first[0]]) if after.size else None
-    # A detection episode during which the true force never reached the on-threshold is a
-    # false detection; the time a true contact's detection lasts after its force fell below
-    # the off-threshold is its release, by design (the detector's off time, the observer's lag).
-    false_s, release = 0.0, None
-    edges = np.flatnonzero(np.diff(np.concatenate([[0], detected.astype(int), [0]])))
-    for begin, end in zip(edges[::2], edges[1::2], strict=True):
-        if not touching[begin:end].any():
-            false_s += (end - begin) * period
-        elif end <= len(times) and np.flatnonzero(magnitude[begin:end] >= off).size:
-            last = begin + int(np.flatnonzero(magnitude[begin:end] >= off)[-1])
-            release = float(times[min(end, len(times) - 1)] - times[last])
+    # Detected while the true force is below the off-threshold is a false detection, except
+    # in the release after a true contact, which lasts by design (the detector's off time and
+    # the observer's lag, five time constants): that is the release's latency.
+    allowance = config.estimator.detector.off_s + 5.0 / config.estimator.observer_gain_per_s
+    pressed = np.flatnonzero(magnitude >= off)
+    since = np.full(times.size, np.inf)
+    if pressed.size:
+        last = np.maximum.accumulate(np.where(magnitude >= off, np.arange(times.size), -1))
+        since = np.where(last >= 0, times - times[np.maximum(last, 0)], np.inf)
+    releasing = since <= allowance
+    false_s = float(np.sum(detected & (magnitude < off) & ~releasing) * period)
+    release = None
+    if pressed.size:
+        end = int(pressed[-1])
+        off_after = np.flatnonzero(~detected[end:])
+        release = float(times[end + off_after[0]] - times[end]) if off_after.size else None
     both = touching & detected
     estimated = np.array([e.force_N for e in estimates])
     force_error = np.linalg.norm(estimated - true_force, axis=1)
@@ -190,6 +200,19 @@ def contact_figures(
     }
 
 
+def identified_friction(config: ContactScenarioConfig, robot: RobotModel) -> FloatArray:
+    """Each joint's Coulomb friction from a calibration sweep of the same robot and world [N·m].
+
+    The joints the sweep leaves alone take the largest friction it identified.
+    """
+    from exobench.experiments.calibration import CalibrationConfig, calibrate
+
+    _, found = calibrate(CalibrationConfig(robot=config.robot, sim=config.sim), False)
+    identified = {f.joint: f.coulomb_Nm for f in found}
+    largest = max(identified.values(), default=0.0)
+    return np.array([identified.get(name, largest) for name in robot.joint_names])
+
+
 def contact_scenario_run(
     config: ContactScenarioConfig, show_progress: bool = False
 ) -> tuple[RobotModel, FloatArray, Any, ContactMonitor]:
@@ -216,11 +239,13 @@ def contact_scenario_run(
     )
     residuals = np.array(calibration.residuals)[:, robot.base_dofs :]
     times = np.array([e.time_s for e in calibration.estimates])
+    friction = identified_friction(config, robot) if config.friction_from_calibration else None
     # The observer's first 0.1 s is its own start, not the robot's noise.
     thresholds = calibrate_joint_thresholds(
         residuals[times > 0.1],
         config.estimator.threshold_margin,
         config.estimator.threshold_floor_Nm,
+        friction,
     )
     run, monitor = _monitored_run(
         config,

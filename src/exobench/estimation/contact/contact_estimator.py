@@ -45,14 +45,19 @@ class ContactEstimatorConfig(StrictConfig):
             probe, a strap or a hand that grips): which crossing of the mesh is the point.
         threshold_margin: Factor on each joint's largest contact-free residual [-].
         threshold_floor_Nm: Least joint threshold [N·m].
+        location_smoothing_s: Time constant of the residual the link, the line and the point
+            are found from [s] (0: the observer's own). Detection wants a fast observer, and
+            a fast observer passes the torque sensors' noise on to the line's moment; the
+            location reads the residual averaged over this time since the contact began.
     """
 
-    observer_gain_per_s: float = Field(default=50.0, gt=0.0, le=1000.0)
-    detector: ContactDetectorConfig = ContactDetectorConfig()
+    observer_gain_per_s: float = Field(default=150.0, gt=0.0, le=1000.0)
+    detector: ContactDetectorConfig = ContactDetectorConfig(on_s=0.005)
     base_state: BaseStateConfig = BaseStateConfig()
     kind: ContactKind = "push"
     threshold_margin: float = Field(default=1.5, ge=1.0)
     threshold_floor_Nm: float = Field(default=0.15, gt=0.0)
+    location_smoothing_s: float = Field(default=0.1, ge=0.0, le=2.0)
 
 
 @dataclass(frozen=True)
@@ -112,12 +117,25 @@ class ContactEstimator:
         self.search = ContactLinkSearch(robot, thresholds_Nm)
         self.meshes = meshes or LinkMeshes(robot)
         self.data = robot.create_data()
+        self._located = np.zeros(robot.pinocchio.nv)
+        self._time_s = 0.0
+
+    def _smoothed(self, residual: FloatArray, time_s: float, onset: bool) -> FloatArray:
+        """The residual averaged since the contact began (time constant `location_smoothing_s`)."""
+        dt, self._time_s = time_s - self._time_s, time_s
+        tau = self.config.location_smoothing_s
+        if onset or tau <= 0:
+            self._located = residual.copy()
+        elif dt > 0:
+            self._located += (1.0 - np.exp(-dt / tau)) * (residual - self._located)
+        return self._located
 
     def reset(self, sensors: Sensors) -> ContactEstimate:
         """Start from a reading (no contact at the start)."""
         state = self.base.reset(sensors)
         self.observer.reset(state.q, state.v, sensors)
         self.detector.reset()
+        self._located, self._time_s = np.zeros_like(self._located), sensors.time_s
         return ContactEstimate(sensors.time_s, False, np.zeros(3), (), None, None, state.q)
 
     def step(self, sensors: Sensors) -> ContactEstimate:
@@ -125,12 +143,18 @@ class ContactEstimator:
         state = self.base.step(sensors)
         residual = self.observer.step(state.q, state.v, sensors)
         force, _ = self.observer.base_wrench_world(state.q)
+        was_on = self.detector.in_contact
         detection = self.detector.step(sensors.time_s, force)
+        located = self._smoothed(residual, sensors.time_s, detection.in_contact and not was_on)
         if not detection.in_contact:
             return ContactEstimate(sensors.time_s, False, force, (), None, None, state.q)
-        links = self.search.find(residual[self.robot.base_dofs :])
-        if not links or detection.strength_N < 1e-6:
+        links = self.search.find(located[self.robot.base_dofs :])
+        rotation = state.rotation
+        located_force = rotation @ located[:3]
+        if not links or float(np.linalg.norm(located_force)) < 1e-6:
             return ContactEstimate(sensors.time_s, True, force, links, None, None, state.q)
-        line = compute_line_of_action(self.robot, self.data, state.q, residual, force, links[0])
+        line = compute_line_of_action(
+            self.robot, self.data, state.q, located, located_force, links[0]
+        )
         point = locate_contact_point(self.meshes, self.data, state.q, line, self.config.kind)
         return ContactEstimate(sensors.time_s, True, force, links, line, point, state.q)

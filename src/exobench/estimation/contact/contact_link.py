@@ -25,9 +25,17 @@ FloatArray = NDArray[np.float64]
 
 
 def calibrate_joint_thresholds(
-    joint_residuals: FloatArray, margin: float = 1.5, floor_Nm: float = 0.15
+    joint_residuals: FloatArray,
+    margin: float = 1.5,
+    floor_Nm: float = 0.15,
+    friction_Nm: FloatArray | None = None,
 ) -> FloatArray:
-    """Per-joint thresholds from the residuals of a contact-free run.
+    """Per-joint thresholds from the residuals of a contact-free run and the joints' friction.
+
+    A joint's Coulomb friction holds up to ``F_c`` of any torque without a motion, and a quiet
+    contact-free stance does not show it (the friction there carries nothing); when the robot
+    is touched and sways, it does. So each threshold is at least the joint's friction plus the
+    floor.
 
     Args:
         joint_residuals: (readings x joints) the observer's joint rows while nothing touches
@@ -35,6 +43,7 @@ def calibrate_joint_thresholds(
         margin: Factor on each joint's largest residual [-].
         floor_Nm: Least threshold [N·m]: a quiet stance has almost no residual to measure,
             and the body's sway when it is touched loads distant joints by up to 0.1 N·m.
+        friction_Nm: Each joint's Coulomb friction [N·m] (`exobench calibrate`'s); None: none.
 
     Returns:
         One threshold per joint [N·m].
@@ -47,7 +56,14 @@ def calibrate_joint_thresholds(
         raise InvalidParameterError(
             "the contact-free run gives no finite residuals to calibrate the thresholds from"
         )
-    return np.asarray(np.maximum(margin * np.max(np.abs(residuals), axis=0), floor_Nm))
+    friction = np.zeros(residuals.shape[1]) if friction_Nm is None else np.asarray(friction_Nm)
+    if friction.shape != (residuals.shape[1],) or not np.all(np.isfinite(friction)):
+        raise InvalidParameterError(
+            f"the joints' friction must be {residuals.shape[1]} finite values [N·m]"
+        )
+    return np.asarray(
+        np.maximum(margin * np.max(np.abs(residuals), axis=0), floor_Nm + np.abs(friction))
+    )
 
 
 class ContactLinkSearch:

@@ -67,7 +67,7 @@ class BaseState:
 
 def _align(a: FloatArray, b: FloatArray) -> FloatArray:
     """The smallest rotation that turns unit vector ``a`` onto unit vector ``b``."""
-    axis = np.cross(a, b)
+    axis = pin.skew(a) @ b  # a × b (numpy.cross costs tens of µs on 3-vectors)
     s, c = float(np.linalg.norm(axis)), float(np.dot(a, b))
     if s < 1e-12:
         return np.eye(3) if c > 0 else np.asarray(pin.exp3(np.array([np.pi, 0.0, 0.0])))
@@ -170,7 +170,7 @@ class BaseStateEstimator:
             )
             linear = (
                 sum(
-                    load * (-np.cross(omega, soles[side][0]) - soles[side][1])
+                    load * (-pin.skew(omega) @ soles[side][0] - soles[side][1])
                     for side, load in stance.items()
                 )
                 / total

@@ -88,5 +88,5 @@ def compute_line_of_action(
     moment = np.linalg.lstsq(
         rotational.T, np.asarray(residual, dtype=float) - translational.T @ force, rcond=None
     )[0]
-    nearest = np.cross(force, moment) / magnitude**2
+    nearest = pin.skew(force) @ moment / magnitude**2  # F × n
     return LineOfAction(link, origin + nearest, force / magnitude, force, moment)

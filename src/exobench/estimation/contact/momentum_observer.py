@@ -61,10 +61,10 @@ class GeneralizedMomentumObserver:
     ) -> tuple[FloatArray, FloatArray]:
         """``p = M v`` and ``u = Sᵀτ + Σ J_fᵀF_f + Cᵀv − g`` at a state and a reading."""
         model, data = self.robot.pinocchio, self.data
-        mass = pin.crba(model, data, q)
-        mass = np.triu(mass) + np.triu(mass, 1).T
+        gravity = np.array(pin.computeGeneralizedGravity(model, data, q))
+        # M v without forming M: RNEA at zero velocity with v as the acceleration is M v + g.
+        momentum = np.array(pin.rnea(model, data, q, np.zeros(model.nv), v)) - gravity
         coriolis = pin.computeCoriolisMatrix(model, data, q, v)
-        gravity = pin.computeGeneralizedGravity(model, data, q)
         u = coriolis.T @ v - gravity
         u[self.robot.base_dofs :] += sensors.joint_torques_Nm
         pin.computeJointJacobians(model, data, q)
@@ -75,7 +75,7 @@ class GeneralizedMomentumObserver:
                 continue
             jacobian = pin.getFrameJacobian(model, data, frame, pin.ReferenceFrame.LOCAL)
             u += jacobian.T @ np.concatenate([wrench.force_N, wrench.moment_Nm])
-        return mass @ v, u
+        return momentum, u
 
     def reset(self, q: FloatArray, v: FloatArray, sensors: Sensors) -> FloatArray:
         """Start at a state: the residual at zero (no contact assumed at the start)."""

@@ -121,12 +121,13 @@ def test_existing_output_is_refused(tmp_path, capsys):
 
 
 @pytest.mark.parametrize(
-    "experiment", ["stand", "hold", "run", "evaluate", "validate", "calibrate", "contact"]
+    "experiment",
+    ["stand", "hold", "run", "evaluate", "validate", "calibrate", "contact", "contact-sweep"],
 )
 def test_config_schema_is_json(capsys, experiment):
     assert main(["config-schema", experiment]) == 0
     schema = json.loads(capsys.readouterr().out)
-    key = "cases" if experiment == "validate" else "duration_s"
+    key = {"validate": "cases", "contact-sweep": "count"}.get(experiment, "duration_s")
     assert key in schema["properties"]
 
 

@@ -256,6 +256,11 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _shown(value: float | None, scale: float, unit: str) -> str:
+    """A figure scaled to its unit, or ``none``."""
+    return "none" if value is None else f"{scale * value:.1f} {unit}"
+
+
 def _cmd_contact(args: argparse.Namespace) -> int:
     from exobench.experiments.contact_run import ContactScenarioConfig, run_contact
     from exobench.io.config_file import load_config
@@ -267,19 +272,41 @@ def _cmd_contact(args: argparse.Namespace) -> int:
     check_new_run_directory(args.out, args.overwrite, _inputs(args))
     summary = run_contact(config, args.out, overwrite=args.overwrite, show_progress=not args.quiet)
 
-    def shown(value: float | None, scale: float, unit: str) -> str:
-        return "none" if value is None else f"{scale * value:.1f} {unit}"
-
     accuracy = summary["link_accuracy"]
     print(
         f"{summary['probe']} on {summary['link']}: detected after "
-        f"{shown(summary['detection_latency_s'], 1000, 'ms')}, force error "
-        f"{shown(summary['force_error_N'], 1, 'N')} (median), link right "
+        f"{_shown(summary['detection_latency_s'], 1000, 'ms')}, force error "
+        f"{_shown(summary['force_error_N'], 1, 'N')} (median), link right "
         f"{'none' if accuracy is None else f'{100 * accuracy:.0f} %'} of the contact time, "
-        f"point error {shown(summary['point_error_median_m'], 1000, 'mm')} (median), "
-        f"false detections {shown(summary['false_positive_s'], 1000, 'ms')}"
+        f"point error {_shown(summary['point_error_median_m'], 1000, 'mm')} (median), "
+        f"false detections {_shown(summary['false_positive_s'], 1000, 'ms')}"
     )
     print(f"summary: {args.out / 'summary.json'}; figures: force.png, where.png")
+    return 0
+
+
+def _cmd_contact_sweep(args: argparse.Namespace) -> int:
+    from exobench.experiments.contact_sweep import ContactSweepConfig, run_contact_sweep
+    from exobench.io.config_file import load_config
+    from exobench.io.run_directory import check_new_run_directory
+
+    config = load_config(ContactSweepConfig, args.config) if args.config else ContactSweepConfig()
+    if args.count is not None:
+        if not 1 <= args.count <= 10000:
+            raise ConfigError(f"--count {args.count}: must be 1 to 10000", hint="give --count 50")
+        config = config.model_copy(update={"count": args.count})
+    check_new_run_directory(args.out, args.overwrite, _inputs(args))
+    s = run_contact_sweep(config, args.out, overwrite=args.overwrite, show_progress=not args.quiet)
+
+    accuracy = s["link_accuracy"]
+    print(
+        f"{s['count']} contacts ({s['fell']} fell): link right "
+        f"{'none' if accuracy is None else f'{100 * accuracy:.0f} %'} of the contact time, "
+        f"point error {_shown(s['point_error_median_m'], 1000, 'mm')} and force error "
+        f"{_shown(s['force_error_median_N'], 1, 'N')} (medians), detected after "
+        f"{_shown(s['detection_latency_median_s'], 1000, 'ms')}"
+    )
+    print(f"summary: {args.out / 'summary.json'}; table: {args.out / 'contacts.csv'}")
     return 0
 
 
@@ -312,6 +339,7 @@ def _cmd_config_schema(args: argparse.Namespace) -> int:
     from exobench.evaluation.validation import ValidationConfig
     from exobench.experiments.calibration import CalibrationConfig
     from exobench.experiments.contact_run import ContactScenarioConfig
+    from exobench.experiments.contact_sweep import ContactSweepConfig
     from exobench.experiments.hold_config import HoldConfig
     from exobench.experiments.lift_config import LiftRunConfig
     from exobench.experiments.stand import StandConfig
@@ -325,6 +353,7 @@ def _cmd_config_schema(args: argparse.Namespace) -> int:
         "validate": ValidationConfig,
         "calibrate": CalibrationConfig,
         "contact": ContactScenarioConfig,
+        "contact-sweep": ContactSweepConfig,
     }
     print(json.dumps(schemas[args.experiment].model_json_schema(), indent=2))
     return 0
@@ -591,6 +620,23 @@ def build_parser() -> argparse.ArgumentParser:
     contact.add_argument("--quiet", action="store_true", help="no progress bar")
     contact.set_defaults(handler=_cmd_contact)
 
+    sweep = commands.add_parser(
+        "contact-sweep",
+        help="seeded random pushes over the robot's links, each detected, measured and located",
+        description="Push random points of random links of the standing robot (5-60 N within "
+        "30 degrees of the surface's normal, from a seed), one at a time, and compare the "
+        "contact estimator with each push's truth. Writes config.yaml, contacts.csv and "
+        "summary.json.",
+    )
+    sweep.add_argument(
+        "config", type=Path, nargs="?", help="a YAML sweep (see config-schema contact-sweep)"
+    )
+    sweep.add_argument("--count", type=int, help="how many contacts (overrides the config)")
+    sweep.add_argument("--out", type=Path, required=True, help="run directory to create")
+    sweep.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
+    sweep.add_argument("--quiet", action="store_true", help="no progress bar")
+    sweep.set_defaults(handler=_cmd_contact_sweep)
+
     human = commands.add_parser("human", help="Chapter 2: mocap and EMG of a person lifting")
     human_commands = human.add_subparsers(dest="human_command", metavar="COMMAND")
     human_commands.required = True
@@ -668,7 +714,16 @@ def build_parser() -> argparse.ArgumentParser:
         "experiment",
         nargs="?",
         default="stand",
-        choices=["stand", "hold", "run", "evaluate", "validate", "calibrate", "contact"],
+        choices=[
+            "stand",
+            "hold",
+            "run",
+            "evaluate",
+            "validate",
+            "calibrate",
+            "contact",
+            "contact-sweep",
+        ],
     )
     schema.set_defaults(handler=_cmd_config_schema)
     return parser

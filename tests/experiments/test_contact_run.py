@@ -86,3 +86,17 @@ def test_the_shipped_scenarios_touch_their_links_surface(jvrc, name):
     point = frame.placement.act(np.asarray(config.probe.point_in_link_m))
     _, distance, _ = mesh.nearest.on_surface(point[None])
     assert distance[0] < 1e-3
+
+
+@pytest.mark.slow
+def test_a_seeded_sweep_of_random_pushes_is_estimated_and_reproducible(tmp_path):
+    out = tmp_path / "sweep"
+    assert main(["contact-sweep", "--count", "4", "--out", str(out), "--quiet"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["count"] == 4 and len(summary["contacts"]) == 4
+    assert summary["point_error_median_m"] < 0.01
+    assert summary["force_error_median_N"] < 1.0
+    assert (out / "contacts.csv").read_text().count("\n") == 5
+    again = tmp_path / "again"
+    assert main(["contact-sweep", "--count", "4", "--out", str(again), "--quiet"]) == 0
+    assert json.loads((again / "summary.json").read_text()) == summary

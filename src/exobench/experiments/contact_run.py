@@ -125,6 +125,7 @@ def contact_truth(run: Any, name: str, times: FloatArray) -> tuple[FloatArray, F
 
 def contact_figures(
     config: ContactScenarioConfig,
+    robot: RobotModel,
     probe_link: str,
     estimates: list[ContactEstimate],
     true_force: FloatArray,
@@ -163,7 +164,13 @@ def contact_figures(
     estimated = np.array([e.force_N for e in estimates])
     force_error = np.linalg.norm(estimated - true_force, axis=1)
     links = [e.link for e in estimates]
-    right = [links[k] == probe_link for k in np.flatnonzero(touching)]
+    # Links are compared as bodies: frames on one joint (a link and its sensor frames) are one.
+    model = robot.pinocchio
+
+    def body_of(link: str | None) -> int | None:
+        return None if link is None else int(model.frames[robot.frame_id(link)].parentJoint)
+
+    right = [body_of(links[k]) == body_of(probe_link) for k in np.flatnonzero(touching)]
     points = [
         (k, estimates[k].point) for k in np.flatnonzero(both) if estimates[k].point is not None
     ]
@@ -213,10 +220,12 @@ def identified_friction(config: ContactScenarioConfig, robot: RobotModel) -> Flo
     return np.array([identified.get(name, largest) for name in robot.joint_names])
 
 
-def contact_scenario_run(
+def contact_thresholds(
     config: ContactScenarioConfig, show_progress: bool = False
-) -> tuple[RobotModel, FloatArray, Any, ContactMonitor]:
-    """The contact-free run, the thresholds from it, and the probed run with its monitor.
+) -> tuple[RobotModel, FloatArray]:
+    """The robot as the estimator knows it, and the link search's thresholds for it.
+
+    From the contact-free run (and the calibration sweep's friction when asked for).
 
     Raises:
         InvalidParameterError: If the robot is on a stand.
@@ -247,16 +256,45 @@ def contact_scenario_run(
         config.estimator.threshold_floor_Nm,
         friction,
     )
-    run, monitor = _monitored_run(
-        config,
-        robot,
-        config.duration_s,
-        config.probe,
-        thresholds,
-        LinkMeshes(robot),
-        show_progress,
-        "contact",
+    return robot, thresholds
+
+
+def probed_run(
+    config: ContactScenarioConfig,
+    robot: RobotModel,
+    thresholds: FloatArray,
+    meshes: LinkMeshes,
+    show_progress: bool = False,
+) -> tuple[Any, ContactMonitor]:
+    """The robot standing with ``config.probe`` on it, the estimator on every reading."""
+    return _monitored_run(
+        config, robot, config.duration_s, config.probe, thresholds, meshes, show_progress, "contact"
     )
+
+
+def probed_figures(
+    config: ContactScenarioConfig, robot: RobotModel, run: Any, monitor: ContactMonitor
+) -> tuple[dict[str, Any], FloatArray, FloatArray, FloatArray]:
+    """A probed run's figures, the probe's true force and point, and the worlds' offset."""
+    estimates = monitor.estimates
+    probe = next(d for d in run.plant.scene.devices if isinstance(d, ContactProbe))
+    times = np.array([e.time_s for e in estimates])
+    true_force, true_point = contact_truth(run, config.probe.name, times)
+    # The estimator's world is set on the floor between the soles, the simulator's elsewhere:
+    # the truth is compared in the estimator's.
+    world_offset = run.truth[0, 1:4] - estimates[0].q[:3]
+    figures = contact_figures(
+        config, robot, probe.link, estimates, true_force, true_point, world_offset
+    )
+    return figures, true_force, true_point, world_offset
+
+
+def contact_scenario_run(
+    config: ContactScenarioConfig, show_progress: bool = False
+) -> tuple[RobotModel, FloatArray, Any, ContactMonitor]:
+    """The contact-free run, the thresholds from it, and the probed run with its monitor."""
+    robot, thresholds = contact_thresholds(config, show_progress)
+    run, monitor = probed_run(config, robot, thresholds, LinkMeshes(robot), show_progress)
     return robot, thresholds, run, monitor
 
 
@@ -281,16 +319,9 @@ def run_contact(
     with run_directory(out, overwrite) as folder:
         robot, thresholds, run, monitor = contact_scenario_run(config, show_progress)
         estimates = monitor.estimates
-        probe = next(d for d in run.plant.scene.devices if isinstance(d, ContactProbe))
         times = np.array([e.time_s for e in estimates])
-        true_force, true_point = contact_truth(run, config.probe.name, times)
-        # The estimator's world is set on the floor between the soles, the simulator's
-        # elsewhere: the truth is compared in the estimator's.
-        truth = run.truth
-        world_offset = truth[0, 1:4] - estimates[0].q[:3]
-        figures = contact_figures(
-            config, probe.link, estimates, true_force, true_point, world_offset
-        )
+        figures, true_force, true_point, world_offset = probed_figures(config, robot, run, monitor)
+        probe = next(d for d in run.plant.scene.devices if isinstance(d, ContactProbe))
         summary = {
             "probe": config.probe.name,
             "link": probe.link,

@@ -148,7 +148,8 @@ class ContactEstimator:
         located = self._smoothed(residual, sensors.time_s, detection.in_contact and not was_on)
         if not detection.in_contact:
             return ContactEstimate(sensors.time_s, False, force, (), None, None, state.q)
-        links = self.search.find(located[self.robot.base_dofs :])
+        # A force the base feels and no joint does is on the base's own link.
+        links = self.search.find(located[self.robot.base_dofs :]) or (self.search.root_link,)
         rotation = state.rotation
         located_force = rotation @ located[:3]
         if not links or float(np.linalg.norm(located_force)) < 1e-6:

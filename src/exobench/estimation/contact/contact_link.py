@@ -91,6 +91,8 @@ class ContactLinkSearch:
             for joint in self._ids
         ]
         self._links = [self._link_of(model, joint) for joint in self._ids]
+        self.root_link = self._link_of(model, 1)
+        """The floating base's link: touched when the base sees a force and no joint does."""
 
     @staticmethod
     def _link_of(model: pin.Model, joint: int) -> str:

@@ -68,7 +68,8 @@ class ContactEstimate:
         time_s: The reading's time [s].
         in_contact: Whether a contact is detected.
         force_N: The base rows' external force, world axes [N] (also without a contact).
-        links: The links the search names (empty without a contact).
+        links: The links the search names, the one the line of action is on first (empty
+            without a contact).
         line: The line of action (None without a contact).
         point: The contact point (None without a contact, or where the line misses).
         q: The base state's configuration.
@@ -154,8 +155,15 @@ class ContactEstimator:
         located_force = rotation @ located[:3]
         if not links or float(np.linalg.norm(located_force)) < 1e-6:
             return ContactEstimate(sensors.time_s, True, force, links, None, None, state.q)
-        line = compute_line_of_action(
-            self.robot, self.data, state.q, located, located_force, links[0]
+        # One contact, several links over their thresholds (a strong push sways the robot and
+        # loads its legs): the link a single force on it explains the residual best.
+        line = min(
+            (
+                compute_line_of_action(self.robot, self.data, state.q, located, located_force, k)
+                for k in links
+            ),
+            key=lambda candidate: candidate.unexplained,
         )
         point = locate_contact_point(self.meshes, self.data, state.q, line, self.config.kind)
-        return ContactEstimate(sensors.time_s, True, force, links, line, point, state.q)
+        ranked = (line.link, *(k for k in links if k != line.link))
+        return ContactEstimate(sensors.time_s, True, force, ranked, line, point, state.q)

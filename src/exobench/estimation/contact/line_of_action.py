@@ -36,6 +36,8 @@ class LineOfAction:
         direction: The force's unit direction [-].
         force_N: The force [N].
         moment_Nm: Its moment about the link's origin [N·m].
+        unexplained: What of the residual a force on this link cannot explain,
+            ``|τ − J_tᵀF − J_rᵀn|`` [N·m, N]: the smaller, the likelier the link.
     """
 
     link: str
@@ -43,6 +45,7 @@ class LineOfAction:
     direction: FloatArray
     force_N: FloatArray
     moment_Nm: FloatArray
+    unexplained: float = 0.0
 
     def distance_to(self, point_m: FloatArray) -> float:
         """Distance of a world point from the line [m]."""
@@ -85,8 +88,8 @@ def compute_line_of_action(
     )
     origin = data.oMf[frame].translation.copy()
     translational, rotational = jacobian[:3], jacobian[3:]
-    moment = np.linalg.lstsq(
-        rotational.T, np.asarray(residual, dtype=float) - translational.T @ force, rcond=None
-    )[0]
+    left = np.asarray(residual, dtype=float) - translational.T @ force
+    moment = np.linalg.lstsq(rotational.T, left, rcond=None)[0]
     nearest = pin.skew(force) @ moment / magnitude**2  # F × n
-    return LineOfAction(link, origin + nearest, force / magnitude, force, moment)
+    unexplained = float(np.linalg.norm(left - rotational.T @ moment))
+    return LineOfAction(link, origin + nearest, force / magnitude, force, moment, unexplained)

@@ -171,17 +171,19 @@ def contact_figures(
         return None if link is None else int(model.frames[robot.frame_id(link)].parentJoint)
 
     right = [body_of(links[k]) == body_of(probe_link) for k in np.flatnonzero(touching)]
-    points = [
-        (k, estimates[k].point) for k in np.flatnonzero(both) if estimates[k].point is not None
-    ]
+    located = [(k, estimates[k].line, estimates[k].point) for k in np.flatnonzero(both)]
     point_errors = np.array(
-        [np.linalg.norm(p.point_m - (true_point[k] - world_offset)) for k, p in points if p]
+        [
+            np.linalg.norm(point.point_m - (true_point[k] - world_offset))
+            for k, _, point in located
+            if point is not None
+        ]
     )
     line_errors = np.array(
         [
-            estimates[k].line.distance_to(true_point[k] - world_offset)  # type: ignore[union-attr]
-            for k in np.flatnonzero(both)
-            if estimates[k].line is not None
+            line.distance_to(true_point[k] - world_offset)
+            for k, line, _ in located
+            if line is not None
         ]
     )
     found = sorted({link for link in links if link is not None})

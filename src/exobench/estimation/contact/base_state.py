@@ -23,6 +23,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 from pydantic import Field
 
+from exobench.errors import RobotModelError
 from exobench.io.config_file import StrictConfig
 from exobench.robot.interface import Sensors
 from exobench.robot.model import RobotModel
@@ -90,7 +91,10 @@ class BaseStateEstimator:
         imu = model.frames[robot.frame_id(robot.frame_name("imu_gyrometer"))]
         base = model.frames[robot.frame_id(robot.frame_name("base"))]
         if imu.parentJoint != base.parentJoint:
-            raise ValueError("the IMU must be on the base link")
+            raise RobotModelError(
+                f"{robot.description.name}'s IMU is not on its base link",
+                hint="the base state reads the gyro as the base's angular velocity",
+            )
         # The IMU's axes in the base's: its readings turned into base axes.
         self.imu_in_base = (base.placement.inverse() * imu.placement).rotation
         self.soles = {side: robot.frame_id(f"{side}_sole") for side in robot.soles}

@@ -57,6 +57,13 @@ def test_a_bad_contact_config_is_one_line_and_writes_nothing(tmp_path, capsys):
     assert not out.exists()
     error = capsys.readouterr().err.strip().splitlines()
     assert len(error) == 1 and "profile" in error[0]
+    config.write_text("force_min_N: 50\nforce_max_N: 10\n", encoding="utf-8")
+    assert main(["contact-sweep", str(config), "--out", str(out)]) == 2
+    assert not out.exists()
+    assert "force_min_N" in capsys.readouterr().err
+    assert main(["contact-sweep", "--count", "0", "--out", str(out)]) == 2
+    assert not out.exists()
+    capsys.readouterr()
     config.write_text("sim: {fixed_base: true}\n", encoding="utf-8")
     assert main(["contact", str(config), "--out", str(out)]) == 2
     assert not out.exists()
@@ -100,3 +107,28 @@ def test_a_seeded_sweep_of_random_pushes_is_estimated_and_reproducible(tmp_path)
     again = tmp_path / "again"
     assert main(["contact-sweep", "--count", "4", "--out", str(again), "--quiet"]) == 0
     assert json.loads((again / "summary.json").read_text()) == summary
+
+
+@pytest.mark.slow
+def test_a_contact_free_stance_under_friction_and_noise_is_never_detected():
+    """Issue 15: contact-free runs give no false detection longer than 10 ms."""
+    import numpy as np
+
+    from exobench.estimation.contact.contact_estimator import ContactEstimator
+    from exobench.experiments.contact_monitor import ContactMonitor
+    from exobench.experiments.contact_run import ContactScenarioConfig, contact_thresholds
+    from exobench.experiments.scenario import Scenario, hold_posture, run_scenario
+    from exobench.io.config_file import load_config
+    from exobench.robot.standing_posture import solve_standing_posture
+
+    config = load_config(ContactScenarioConfig, Path("examples/contact_left_elbow_hrp4.yaml"))
+    robot, thresholds = contact_thresholds(config)
+    # Another noise draw than the thresholds' own, and longer.
+    sim = config.sim.model_copy(update={"noise": config.sim.noise.model_copy(update={"seed": 7})})
+    scenario = Scenario.assemble(
+        config.robot, sim, 0.0, None, 4.0, lambda r: hold_posture(solve_standing_posture(r))
+    )
+    monitor = ContactMonitor(ContactEstimator(robot, thresholds, config.estimator))
+    run_scenario(scenario, (monitor,), show_progress=False)
+    detected = np.array([e.in_contact for e in monitor.estimates])
+    assert detected.size > 700 and not detected.any()

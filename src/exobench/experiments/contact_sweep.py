@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 import trimesh
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from exobench.devices.contact_probe import ContactProbeConfig, ForcePoint
 from exobench.estimation.contact.contact_detector import ContactDetectorConfig
@@ -63,6 +63,12 @@ class ContactSweepConfig(StrictConfig):
         # with the default (perfect) sensing.
         estimator=ContactEstimatorConfig(detector=ContactDetectorConfig(on_N=3.0, off_N=1.5)),
     )
+
+    @model_validator(mode="after")
+    def _range(self) -> ContactSweepConfig:
+        if self.force_min_N > self.force_max_N:
+            raise ValueError("force_min_N must not exceed force_max_N")
+        return self
 
 
 def touchable_links(robot: RobotModel, meshes: LinkMeshes) -> list[str]:

@@ -153,7 +153,7 @@ class ContactEstimator:
         links = self.search.find(located[self.robot.base_dofs :]) or (self.search.root_link,)
         rotation = state.rotation
         located_force = rotation @ located[:3]
-        if not links or float(np.linalg.norm(located_force)) < 1e-6:
+        if float(np.linalg.norm(located_force)) < 1e-6:
             return ContactEstimate(sensors.time_s, True, force, links, None, None, state.q)
         # One contact, several links over their thresholds (a strong push sways the robot and
         # loads its legs): the link a single force on it explains the residual best.

@@ -23,6 +23,7 @@ from exobench.devices.contact_probe import ContactProbeConfig, ForcePoint
 from exobench.estimation.contact.contact_detector import ContactDetectorConfig
 from exobench.estimation.contact.contact_estimator import ContactEstimatorConfig
 from exobench.estimation.contact.contact_point import LinkMeshes
+from exobench.experiments.calibration import SWEPT_GROUPS
 from exobench.experiments.contact_run import (
     ContactScenarioConfig,
     contact_thresholds,
@@ -34,10 +35,6 @@ from exobench.io.config_file import StrictConfig
 from exobench.io.run_directory import run_directory, write_json, write_resolved_config
 from exobench.robot.model import RobotModel
 from exobench.robot.standing_posture import solve_standing_posture
-
-SWEPT_GROUPS = ("right_leg", "left_leg", "waist", "right_arm", "left_arm", "neck")
-"""The joint groups whose links are touched (the hands' fingers and the feet left out: the
-fingers are centimetres, and the soles stand on the floor)."""
 
 
 class ContactSweepConfig(StrictConfig):
@@ -72,15 +69,20 @@ class ContactSweepConfig(StrictConfig):
 
 
 def touchable_links(robot: RobotModel, meshes: LinkMeshes) -> list[str]:
-    """The links of the swept groups that have a mesh, ankles (the feet) left out."""
+    """The links that may be pushed, the pelvis first.
+
+    Those with a mesh among the calibration's joint groups (legs, waist, arms, neck: the hands'
+    fingers are centimetres), the soles left out (they stand on the floor).
+    """
     model = robot.pinocchio
     groups = robot.description.joint_groups
-    joints = [j for g in SWEPT_GROUPS if g in groups for j in groups[g] if "ANKLE" not in j]
+    soles = {sole.link for sole in robot.soles.values()}
     links = []
-    for name in [*joints]:
+    for name in (j for g in SWEPT_GROUPS if g in groups for j in groups[g]):
         joint = int(model.getJointId(name))
-        if meshes.joint_mesh(joint) is not None:
-            links.append(meshes.link_of(joint))
+        link = meshes.link_of(joint)
+        if meshes.joint_mesh(joint) is not None and link not in soles:
+            links.append(link)
     pelvis = robot.description.frames.get("pelvis")
     if pelvis and meshes.joint_mesh(1) is not None:
         links.insert(0, pelvis)

@@ -323,10 +323,11 @@ def run_contact(
         estimates = monitor.estimates
         times = np.array([e.time_s for e in estimates])
         figures, true_force, true_point, world_offset = probed_figures(config, robot, run, monitor)
-        probe = next(d for d in run.plant.scene.devices if isinstance(d, ContactProbe))
+        link = figures["contacts"][0]["truth_link"]
+        true_point_here = true_point - world_offset  # in the estimator's world
         summary = {
             "probe": config.probe.name,
-            "link": probe.link,
+            "link": link,
             "duration_s": config.duration_s,
             "fell": run.fall().fell,
             **figures,
@@ -342,7 +343,7 @@ def run_contact(
                 true_force,
                 np.array([e.in_contact for e in estimates], dtype=float),
                 estimated_point,
-                true_point - world_offset,
+                true_point_here,
             ]
         )
         columns = [
@@ -359,8 +360,6 @@ def run_contact(
         ]
         (folder / "thresholds.csv").write_text("\n".join(lines) + "\n", encoding="utf-8")
         write_json(folder / "summary.json", summary)
-        plot_contact_force(folder / "force.png", times, estimates, true_force, probe.link)
-        plot_contact_where(
-            folder / "where.png", robot, estimates, true_force, true_point - world_offset
-        )
+        plot_contact_force(folder / "force.png", times, estimates, true_force, link)
+        plot_contact_where(folder / "where.png", robot, estimates, true_force, true_point_here)
     return summary

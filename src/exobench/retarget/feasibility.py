@@ -4,9 +4,10 @@ The identified motion lives on the morphed (stretched) robot. On the real robot,
 device included as point masses, each frame is solved by differential IK (Pink, QP by DAQP):
 the joints follow the identified angles (posture task, low-passed against marker jitter), both
 soles stay flat where they were planted on the floor (high-cost frame tasks), the joint
-position and velocity limits hold (Pink's limits), the centre of mass stays inside the support
-polygon shrunk by the margin (`CenterOfMassSupportLimit`, an inequality: it does nothing while
-the CoM is well inside, so it never resists a balanced motion), the torques that hold each
+position and velocity limits hold (Pink's limits, given to the QP as bounds:
+`solve_ik_boxed`), the centre of mass stays inside the support polygon shrunk by the margin
+(`CenterOfMassSupportLimit`, an inequality: it does nothing while the CoM is well inside, so it
+never resists a balanced motion), the torques that hold each
 posture stay within a share of the motors' effort limits (`StaticTorqueLimit`), and a control
 barrier keeps the links that may touch apart (`SelfCollisionModel`, Pink's self-collision
 barrier with its Jacobian in array form).
@@ -26,7 +27,9 @@ from scipy.signal import butter, filtfilt
 
 from exobench.errors import RetargetError
 from exobench.io.config_file import StrictConfig
+from exobench.retarget.boxed_ik import solve_ik_boxed
 from exobench.retarget.com_support_limit import CenterOfMassSupportLimit
+from exobench.retarget.joint_posture_task import JointPostureTask
 from exobench.retarget.self_collision import SelfCollisionModel
 from exobench.retarget.self_collision_barrier import (
     DistanceConfiguration,
@@ -142,10 +145,9 @@ def make_feasible(
     Returns:
         The configurations of the real robot, soles on the floor, and where they stand.
     """
-    import pink
     from pink.exceptions import NoSolutionFound
     from pink.limits import ConfigurationLimit, VelocityLimit
-    from pink.tasks import FrameTask, PostureTask
+    from pink.tasks import FrameTask
 
     config = config or FeasibilityConfig()
     model = robot.pinocchio
@@ -165,6 +167,7 @@ def make_feasible(
     # distances and their Jacobians of all 537 pairs at every QP were most of the time.
     samples = np.vstack([start[None], wanted[::5], wanted[-1:]])
     watched = collisions.pairs_near(samples, config.self_collision_watch_m)
+    n_watched = max(min(config.self_collision_pairs, len(watched.collisionPairs)), 1)
     configuration = DistanceConfiguration(
         model,
         robot.create_data(),
@@ -176,7 +179,7 @@ def make_feasible(
     # pushes a pair that starts too close apart at that rate: 50 /s recovers a third of the
     # way per 6.7 ms step (the person's arms may rest where the robot's hulls overlap).
     barrier = WholeArraySelfCollisionBarrier(
-        n_collision_pairs=max(min(config.self_collision_pairs, len(watched.collisionPairs)), 1),
+        n_collision_pairs=n_watched,
         gain=50.0,
         d_min=config.self_collision_min_m,
     )
@@ -188,7 +191,7 @@ def make_feasible(
         )
         task.set_target(target)
         feet.append(task)
-    posture = PostureTask(cost=1.0)
+    posture = JointPostureTask(cost=1.0)
     position_limit = ConfigurationLimit(model)
     velocity_limit = VelocityLimit(model)
     balance = CenterOfMassSupportLimit(polygon, config.com_margin_m)
@@ -198,26 +201,19 @@ def make_feasible(
         # Where the constraints cannot all hold in one step (the CoM too far out for the
         # joints' speed, a barrier against a limit), the softest ones yield in turn: first the
         # barrier, then the torque bound, then the balance inequality. The quality check then
-        # reports what failed.
-        hard = [lim for lim in limits if lim is not torque]
+        # reports what failed. The joints' own limits always hold (as the QP's bounds).
+        joints = [lim for lim in limits if lim is position_limit or lim is velocity_limit]
+        rows = [lim for lim in limits if lim not in joints]
+        hard = [lim for lim in rows if lim is not torque]
         attempts: list[tuple[list[Limit], list[Any]]] = [
-            (limits, guards),
-            (limits, []),
+            (rows, guards),
+            (rows, []),
             (hard, []),
             ([lim for lim in hard if lim is not balance], []),
         ]
         for chosen, barriers in attempts:
             try:
-                return np.asarray(
-                    pink.solve_ik(
-                        configuration,
-                        [*feet, posture],
-                        dt,
-                        solver="daqp",
-                        limits=chosen,
-                        barriers=barriers,
-                    )
-                )
+                return solve_ik_boxed(configuration, [*feet, posture], dt, joints, chosen, barriers)
             except NoSolutionFound:
                 continue
         raise RetargetError(

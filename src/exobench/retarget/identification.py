@@ -23,7 +23,7 @@ from functools import cached_property
 import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
-from scipy.linalg import cho_factor, cho_solve, solve_triangular
+from scipy.linalg import solve_triangular
 
 from exobench.errors import RetargetError
 from exobench.retarget.landmarks import RobotLandmark
@@ -38,6 +38,9 @@ from exobench.retarget.morphed_model import (
 from exobench.retarget.segments import MorphSegment
 
 FloatArray = NDArray[np.float64]
+
+# Frames whose blocks are formed at once (about 30 MB of arrays for 40 markers).
+_FRAMES_PER_CHUNK = 128
 
 
 @dataclass(frozen=True)
@@ -163,59 +166,117 @@ class _Problem:
         return cost, residuals
 
     def gauss_newton_step(self, q: FloatArray, values: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """One Gauss–Newton step on all frames and the morphing (frames eliminated first)."""
+        """One Gauss–Newton step on all frames and the morphing (frames eliminated first).
+
+        The frames' blocks are formed, factored and eliminated as stacked arrays, a chunk of
+        frames at a time (a Python loop per frame over a dozen small products was most of the
+        identification's time); only the kinematics is evaluated frame by frame.
+        """
         model, markers = self.model, self.markers
         morphed = MorphedModel(model, self.segments, self.sites, self.morphing(values))
-        terms = self.terms
-        n_seg, n_m, nv = self.n_segments, values.size, model.nv
+        n_m, nv = values.size, model.nv
         h_mm, g_m = self.prior_normal_equations(values)
         rest_weight = np.zeros(nv)
         rest_weight[6:] = self.weights.rest_posture_m2_per_rad2
         regularizer = np.diag(rest_weight) + 1e-9 * np.eye(nv)
-        blocks = []
-        for t in range(q.shape[0]):
-            seen = np.flatnonzero(np.all(np.isfinite(markers[t]), axis=1))
-            positions, jacobians = morphed.marker_jacobians(q[t])
-            _, stretch, rotation = terms.from_placements(morphed.joint_placements())
-            error = markers[t, seen] - positions[seen]  # (seen x 3)
-            j_q = jacobians[seen]  # (seen x 3 x nv)
-            j_s = stretch[seen]  # (seen x 3 x segments)
-            r_o = rotation[seen]  # (seen x 3 x 3): a marker moves with its offset as R o
-            # The morphing's Jacobian is [S | blockdiag(R)]: its products are written out per
-            # block (Rᵀ R = I), not formed as a dense (3·markers x unknowns) matrix.
-            offsets = ((n_seg + 3 * seen)[:, None] + np.arange(3)[None, :]).reshape(-1)
-            j_q_flat, j_s_flat = j_q.reshape(-1, nv), j_s.reshape(-1, n_seg)
-            h_tt = j_q_flat.T @ j_q_flat + regularizer
-            g_t = j_q_flat.T @ error.reshape(-1)
-            g_t[6:] += rest_weight[6:] * (self.rest - q[t, 7:])
-            h_tm = np.zeros((nv, n_m))
-            h_tm[:, :n_seg] = j_q_flat.T @ j_s_flat
-            h_tm[:, offsets] = np.transpose(
-                np.matmul(np.transpose(j_q, (0, 2, 1)), r_o), (1, 0, 2)
-            ).reshape(nv, -1)
-            h_mm[:n_seg, :n_seg] += j_s_flat.T @ j_s_flat
-            cross = np.matmul(np.transpose(j_s, (0, 2, 1)), r_o)  # (seen x segments x 3)
-            h_mm[:n_seg, offsets] += np.transpose(cross, (1, 0, 2)).reshape(n_seg, -1)
-            h_mm[offsets, :n_seg] += np.transpose(cross, (0, 2, 1)).reshape(-1, n_seg)
-            h_mm[offsets, offsets] += 1.0
-            g_m[:n_seg] += j_s_flat.T @ error.reshape(-1)
-            g_m[offsets] += np.einsum("kab,ka->kb", r_o, error).reshape(-1)
-            # Eliminate the frame: H_mm −= H_tmᵀ H_tt⁻¹ H_tm with H_tt = L Lᵀ.
-            factor = cho_factor(h_tt, lower=True, check_finite=False)
-            reduced = solve_triangular(factor[0], h_tm, lower=True, check_finite=False)
-            reduced_g = solve_triangular(factor[0], g_t, lower=True, check_finite=False)
-            h_mm -= reduced.T @ reduced
-            g_m -= reduced.T @ reduced_g
-            blocks.append((factor, g_t, h_tm))
-        step_m = np.linalg.solve(h_mm, g_m)
-        new_q = np.empty_like(q)
-        lower, upper = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
-        for t, (factor, g_t, h_tm) in enumerate(blocks):
-            new_q[t] = pin.integrate(
-                model, q[t], cho_solve(factor, g_t - h_tm @ step_m, check_finite=False)
+        chunks = []
+        for first in range(0, q.shape[0], _FRAMES_PER_CHUNK):
+            frames = slice(first, min(first + _FRAMES_PER_CHUNK, q.shape[0]))
+            chunk = self._frame_blocks(morphed, q[frames], markers[frames], regularizer)
+            h_tt, g_t, h_tm, h_mm_part, g_m_part = chunk
+            g_t[:, 6:] += rest_weight[6:] * (self.rest - q[frames, 7:])
+            h_mm += h_mm_part
+            g_m += g_m_part
+            # Eliminate the frames: H_mm −= Σ H_tmᵀ H_tt⁻¹ H_tm (and g_m alike), with
+            # H_tt = L Lᵀ: H_tmᵀ H_tt⁻¹ H_tm = (L⁻¹ H_tm)ᵀ (L⁻¹ H_tm).
+            factor = np.linalg.cholesky(h_tt)
+            reduced = solve_triangular(
+                factor,
+                np.concatenate([h_tm, g_t[:, :, None]], axis=2),
+                lower=True,
+                check_finite=False,
             )
-            new_q[t, 7:] = np.clip(new_q[t, 7:], lower, upper)
+            flat = reduced.reshape(-1, n_m + 1)
+            h_mm -= flat[:, :n_m].T @ flat[:, :n_m]
+            g_m -= flat[:, :n_m].T @ flat[:, n_m]
+            chunks.append((factor, reduced))
+        step_m = np.linalg.solve(h_mm, g_m)
+        # Each frame's step: H_tt⁻¹ (g_t − H_tm Δm) = L⁻ᵀ (L⁻¹ g_t − L⁻¹ H_tm Δm).
+        steps = np.concatenate(
+            [
+                solve_triangular(
+                    factor,
+                    reduced[:, :, n_m:] - reduced[:, :, :n_m] @ step_m[:, None],
+                    lower=True,
+                    trans="T",
+                    check_finite=False,
+                )[:, :, 0]
+                for factor, reduced in chunks
+            ]
+        )
+        new_q = np.array(
+            [pin.integrate(model, q_t, step) for q_t, step in zip(q, steps, strict=True)]
+        )
+        lower, upper = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
+        new_q[:, 7:] = np.clip(new_q[:, 7:], lower, upper)
         return new_q, values + step_m
+
+    def _frame_blocks(
+        self,
+        morphed: MorphedModel,
+        q: FloatArray,
+        markers: FloatArray,
+        regularizer: FloatArray,
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+        """The normal equations' blocks of a chunk of frames.
+
+        Returns:
+            ``H_tt`` (frames x nv x nv), ``g_t`` (frames x nv, without the rest prior),
+            ``H_tm`` (frames x nv x unknowns), and the frames' sums into ``H_mm`` and ``g_m``.
+        """
+        n_frames, n_markers = markers.shape[:2]
+        nv, n_seg = self.model.nv, self.n_segments
+        n_m = n_seg + 3 * n_markers
+        positions = np.empty((n_frames, n_markers, 3))
+        jacobians = np.empty((n_frames, n_markers, 3, nv))
+        placements = np.empty((n_frames, self.model.njoints, 4, 4))
+        for t in range(n_frames):
+            positions[t], jacobians[t] = morphed.marker_jacobians(q[t])
+            placements[t] = morphed.joint_placements()
+        _, stretch, rotation = self.terms.from_placements(placements)
+        # A missing marker drops out: its residual and its rows are zero in that frame.
+        seen = np.all(np.isfinite(markers), axis=2)
+        mask = seen[:, :, None, None]
+        error = np.where(seen[:, :, None], markers - positions, 0.0)
+        j_q = np.where(mask, jacobians, 0.0).reshape(n_frames, 3 * n_markers, nv)
+        j_s = np.where(mask, stretch, 0.0)  # (frames x markers x 3 x segments)
+        r_o = np.where(mask, rotation, 0.0)  # a marker moves with its offset as R o
+        e = error.reshape(n_frames, 3 * n_markers)
+        j_s_flat = j_s.reshape(n_frames, 3 * n_markers, n_seg)
+        j_q_t = np.transpose(j_q, (0, 2, 1))
+        h_tt = j_q_t @ j_q + regularizer
+        g_t = (j_q_t @ e[:, :, None])[:, :, 0]
+        # The morphing's Jacobian is [S | blockdiag(R)]: its products are written per block
+        # (Rᵀ R = I), not formed as a dense (3·markers x unknowns) matrix.
+        h_tm = np.empty((n_frames, nv, n_m))
+        h_tm[:, :, :n_seg] = j_q_t @ j_s_flat
+        per_marker = np.transpose(j_q.reshape(n_frames, n_markers, 3, nv), (0, 1, 3, 2)) @ r_o
+        h_tm[:, :, n_seg:] = np.transpose(per_marker, (0, 2, 1, 3)).reshape(n_frames, nv, -1)
+        h_mm = np.zeros((n_m, n_m))
+        g_m = np.zeros(n_m)
+        all_s = j_s_flat.reshape(-1, n_seg)
+        h_mm[:n_seg, :n_seg] = all_s.T @ all_s
+        # Σ over frames and axes of Sᵀ R, marker by marker: (markers x segments x 3).
+        by_marker_s = np.transpose(j_s, (1, 3, 0, 2)).reshape(n_markers, n_seg, -1)
+        by_marker_r = np.transpose(r_o, (1, 0, 2, 3)).reshape(n_markers, -1, 3)
+        cross = np.transpose(by_marker_s @ by_marker_r, (1, 0, 2)).reshape(n_seg, -1)
+        h_mm[:n_seg, n_seg:] = cross
+        h_mm[n_seg:, :n_seg] = cross.T
+        diagonal = np.arange(n_seg, n_m)
+        h_mm[diagonal, diagonal] = np.repeat(seen.sum(axis=0), 3).astype(float)
+        g_m[:n_seg] = all_s.T @ e.reshape(-1)
+        g_m[n_seg:] = (r_o * error[:, :, :, None]).sum(axis=(0, 2)).reshape(-1)
+        return h_tt, g_t, h_tm, h_mm, g_m
 
 
 def identify_morphing(

@@ -63,26 +63,33 @@ def fit_frame(
     """
     model = morphed.model
     seen = np.flatnonzero(np.all(np.isfinite(targets), axis=1))
+    all_seen = seen.size == targets.shape[0]
     goal = targets[seen]
     q = _clip_joints(model, q0)
-    regularizer = damping * np.eye(model.nv)
+    diagonal = np.arange(model.nv)
     lower, upper = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
     for _ in range(iterations):
         positions, jacobians = morphed.marker_jacobians(q)
-        error = (goal - positions[seen]).reshape(-1)
-        jacobian = jacobians[seen].reshape(-1, model.nv)
+        if all_seen:
+            error = (goal - positions).reshape(-1)
+            jacobian = jacobians.reshape(-1, model.nv)
+        else:
+            error = (goal - positions[seen]).reshape(-1)
+            jacobian = jacobians[seen].reshape(-1, model.nv)
         # Joints at a limit and pushed outwards are held (active set), the rest move.
-        free = np.ones(model.nv, dtype=bool)
         gradient = jacobian.T @ error
         joints = q[7:]
-        at_lower = (joints <= lower + 1e-9) & (gradient[6:] < 0)
-        at_upper = (joints >= upper - 1e-9) & (gradient[6:] > 0)
-        free[6:] = ~(at_lower | at_upper)
-        j_free = jacobian[:, free]
-        step = np.zeros(model.nv)
-        step[free] = np.linalg.solve(
-            j_free.T @ j_free + regularizer[np.ix_(free, free)], j_free.T @ error
+        held = ((joints <= lower + 1e-9) & (gradient[6:] < 0)) | (
+            (joints >= upper - 1e-9) & (gradient[6:] > 0)
         )
+        normal = jacobian.T @ jacobian
+        normal[diagonal, diagonal] += damping
+        step = np.zeros(model.nv)
+        if held.any():
+            free = np.concatenate([np.ones(6, dtype=bool), ~held])
+            step[free] = np.linalg.solve(normal[np.ix_(free, free)], gradient[free])
+        else:
+            step = np.linalg.solve(normal, gradient)
         q = _clip_joints(model, pin.integrate(model, q, step))
         if np.max(np.abs(jacobian @ step)) < tolerance_m:
             break

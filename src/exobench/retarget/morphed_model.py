@@ -180,7 +180,8 @@ class MorphedModel:
 
     def _positions_from_joints(self) -> FloatArray:
         """The markers from the joint placements in ``data.oMi`` (markers x 3) [m]."""
-        carriers = np.array([self.data.oMi[j].homogeneous for j in self._joints])
+        placements = self.data.oMi  # one binding lookup, not one per joint
+        carriers = np.array([placements[j].homogeneous for j in self._joints])
         return np.asarray((carriers[self._joint_of] @ self._offsets)[:, :3, 0])
 
     def marker_positions(self, q: FloatArray) -> FloatArray:
@@ -264,16 +265,17 @@ class MarkerPositionTerms:
 
         A morphing changes no rotation, so the placements of the morphed model at the same
         ``q`` serve as well as the unstretched model's: only their rotations are read, and the
-        root's translation (which no scale changes either).
+        root's translation (which no scale changes either). Stacked placements
+        (frames x joints x 4 x 4) give stacked terms (a leading frame axis on each).
         """
-        rotations = placements[:, :3, :3]
-        steps = (rotations[self.parents] @ self.translations[:, :, None])[:, :, 0]
-        fixed = placements[1, :3, 3] + self.fixed_chain @ steps
+        rotations = placements[..., :3, :3]
+        steps = (rotations[..., self.parents, :, :] @ self.translations[:, :, None])[..., 0]
+        fixed = placements[..., 1, None, :3, 3] + self.fixed_chain @ steps
         n_segments, n_markers, n_joints = self.segment_chain.shape
         stretch = (self.segment_chain.reshape(-1, n_joints) @ steps).reshape(
-            n_segments, n_markers, 3
+            *steps.shape[:-2], n_segments, n_markers, 3
         )
-        return fixed, np.transpose(stretch, (1, 2, 0)), rotations[self.site_joints]
+        return fixed, np.moveaxis(stretch, -3, -1), rotations[..., self.site_joints, :, :]
 
 
 def marker_position_terms(

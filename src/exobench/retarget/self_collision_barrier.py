@@ -23,6 +23,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 from pink.barriers import SelfCollisionBarrier
 from pink.configuration import Configuration
+from pink.utils import get_root_joint_dim
 
 from exobench.retarget.support_mask import support_mask
 
@@ -54,6 +55,21 @@ class DistanceConfiguration(Configuration):  # type: ignore[misc]  # pink is unt
             )
         pin.computeJointJacobians(self.model, self.data, self.q)
         pin.updateFramePlacements(self.model, self.data)
+
+    def check_limits(self, tol: float = 1e-6, safety_break: bool = True) -> None:
+        """Pink's check that the joints are within their limits, over all joints at once.
+
+        Raises:
+            NotWithinConfigurationLimits: For the first joint outside its limits, as Pink does.
+        """
+        upper, lower = self.model.upperPositionLimit, self.model.lowerPositionLimit
+        root_nq, _ = get_root_joint_dim(self.model)
+        q = self.q[root_nq:]
+        limited = upper[root_nq:] > lower[root_nq:] + tol
+        outside = limited & ((q < lower[root_nq:] - tol) | (q > upper[root_nq:] + tol))
+        if outside.any():
+            # Pink's own loop raises (or warns) for the first joint outside its limits.
+            super().check_limits(tol, safety_break)
 
 
 def pair_distances(configuration: Configuration) -> FloatArray:
@@ -98,7 +114,8 @@ class WholeArraySelfCollisionBarrier(SelfCollisionBarrier):  # type: ignore[misc
         d_min: float = 0.02,
     ) -> None:
         super().__init__(n_collision_pairs, gain, safe_displacement_gain, d_min)
-        self._masks: dict[int, FloatArray] = {}
+        # Per collision model (by id, the model kept alive with its masks).
+        self._masks: dict[int, tuple[pin.GeometryModel, FloatArray, FloatArray]] = {}
         self._q: FloatArray | None = None
         self._jacobian = np.zeros((0, 0))
         self._barrier = np.zeros(0)
@@ -138,32 +155,53 @@ class WholeArraySelfCollisionBarrier(SelfCollisionBarrier):  # type: ignore[misc
         )
         return -self._jacobian / dt, bound
 
-    def _mask(self, model: pin.Model, joint: int) -> FloatArray:
-        if joint not in self._masks:
-            self._masks[joint] = support_mask(model, joint)
-        return self._masks[joint]
+    def _pair_masks(self, configuration: Configuration) -> tuple[FloatArray, FloatArray]:
+        """Per pair, the velocity columns that move its first and its second hull (pairs x nv).
+
+        Worked out once per collision model: a pair's hulls never change their joints.
+        """
+        collision_model = configuration.collision_model
+        key = id(collision_model)
+        if key not in self._masks:
+            model = configuration.model
+            objects = collision_model.geometryObjects
+            masks = {}
+            for pair in collision_model.collisionPairs:
+                for index in (int(pair.first), int(pair.second)):
+                    if index not in masks:
+                        masks[index] = support_mask(model, int(objects[index].parentJoint))
+            pairs = collision_model.collisionPairs
+            first = np.array([masks[int(p.first)] for p in pairs]).reshape(len(pairs), -1)
+            second = np.array([masks[int(p.second)] for p in pairs]).reshape(len(pairs), -1)
+            self._masks[key] = (collision_model, first, second)
+        return self._masks[key][1], self._masks[key][2]
 
     def compute_jacobian(self, configuration: Configuration) -> FloatArray:
         """The barrier's Jacobian: one row per watched pair, Pink's rows (see the module)."""
-        model, data = configuration.model, configuration.data
-        collision_model = configuration.collision_model
+        data = configuration.data
         results = configuration.collision_data.distanceResults
         distances = pair_distances(configuration)
         closest = np.argpartition(-distances, -self.dim)[-self.dim :]
-        pairs = [collision_model.collisionPairs[int(k)] for k in closest]
-        objects = collision_model.geometryObjects
-        first = np.array([results[int(k)].getNearestPoint1() for k in closest]).reshape(-1, 3)
-        second = np.array([results[int(k)].getNearestPoint2() for k in closest]).reshape(-1, 3)
+        first_masks, second_masks = self._pair_masks(configuration)
+        nearest = np.array(
+            [
+                (results[k].getNearestPoint1(), results[k].getNearestPoint2())
+                for k in closest.tolist()
+            ]
+        ).reshape(-1, 2, 3)
+        first, second = nearest[:, 0], nearest[:, 1]
         gap = first - second
-        length = np.linalg.norm(gap, axis=1)
+        length = np.sqrt(np.einsum("ij,ij->i", gap, gap))
         # Pink leaves the row of a pair whose nearest points coincide at zero (np.allclose).
         touching = np.all(np.abs(gap) <= 1e-8 + 1e-5 * np.abs(second), axis=1)
         normal = gap / np.where(touching, 1.0, length)[:, None]
-        rows = np.zeros((len(pairs), model.nv))
-        for points, sign, which in ((first, 1.0, "first"), (second, -1.0, "second")):
-            joints = [int(objects[getattr(p, which)].parentJoint) for p in pairs]
-            masks = np.array([self._mask(model, j) for j in joints]).reshape(len(pairs), -1)
-            directions = np.hstack([normal, _cross(points, normal)])
-            rows += sign * (directions @ data.J) * masks
+        # Both hulls' points at once: [n; w × n]ᵀ (v₀, ω) for w = w₁, then w = w₂.
+        points = np.vstack([first, second])
+        normals = np.vstack([normal, normal])
+        directions = np.hstack([normals, _cross(points, normals)]) @ data.J
+        count = closest.size
+        rows = (
+            directions[:count] * first_masks[closest] - directions[count:] * second_masks[closest]
+        )
         rows[touching] = 0.0
-        return np.asarray(np.nan_to_num(rows))
+        return np.asarray(rows)

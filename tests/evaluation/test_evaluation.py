@@ -51,14 +51,18 @@ def test_demo_gives_every_figure_for_both_loads(tmp_path):
             for key in KEYS:
                 assert key in condition["assist"][joint]
         waist = condition["assist"]["waist"]
-        # Pre-settled starts and a replay that reaches step 1's angles (0.33 / 0.45 % RMS and
-        # 1.3 / 1.7 % at the peak when measured; a plain replay from rest gave 1.4 / 2.1 % and
+        # Pre-settled starts and a replay that reaches step 1's angles (0.30 / 0.40 % RMS and
+        # 1.1 / 1.5 % at the peak when measured; a plain replay from rest gave 1.4 / 2.1 % and
         # 7.7 / 5.9 %).
         assert waist["truth_rms_error_pct"] <= 1.0
         assert waist["truth_peak_error_pct"] <= 3.0
-        assert condition["replays"] == 2
-        assert condition["replay_max_error_deg"] <= 0.3
-        assert max(condition["replay_max_error_deg_by_joint"].values()) <= 0.5
+        # Within 0.05° of step 1 at the waist at every sample at 4 kg (measured 0.031°; 0.19°
+        # before the upper body's inertial correction). At 6 kg the device-less waist would
+        # need 103 N·m for 0.2 s, past its motor's 100 N·m (measured 0.047–0.074°; 0.22°).
+        assert condition["replays"] == 3
+        assert 1 <= condition["replay_kept"] <= 3
+        assert condition["replay_max_error_deg"] <= (0.05 if name == "4kg" else 0.1)
+        assert max(condition["replay_max_error_deg_by_joint"].values()) <= 0.15
         # The device lifts the trunk: a negative (extension) assist at the waist.
         assert waist["mean_Nm"] < -10.0 and waist["peak_Nm"] < -50.0
     # More load, more assist (the thesis: 30/70 N·m at 4 kg, 40/85 N·m at 6 kg).

@@ -4,8 +4,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from exobench.motion.lift import LiftMotionConfig, lift_trajectory
+from exobench.motion.lift import LiftMotionConfig, lift_trajectory, solve_lift
 from exobench.robot.floating_base import configuration_with_foot_fixed
+from exobench.robot.inertial_error import InertialErrorConfig, with_inertial_errors
 from exobench.robot.model import load_robot_model
 from exobench.robot.robot_config import wrist_loads
 
@@ -68,3 +69,19 @@ def test_lift_is_cached_as_a_trajectory_file(lift, tmp_path, monkeypatch):
     # The run that solved the lift (cold cache) gets exactly what later runs read back.
     np.testing.assert_array_equal(cached.positions_rad, again.positions_rad)
     np.testing.assert_array_equal(cached.times_s, again.times_s)
+
+
+def test_a_model_with_other_inertias_gets_its_own_lift(jvrc, tmp_path, monkeypatch):
+    # The controller's believed model (robot.model_error) shares the URDF: keyed on the URDF
+    # alone, it was handed the lift solved for another model, which did not start where its
+    # own bent posture is (a 0.46° step of the hips' command at t = 0, the waist saturated).
+    monkeypatch.setenv("EXOBENCH_CACHE_DIR", str(tmp_path))
+    loads = wrist_loads(2.0)
+    believed = with_inertial_errors(jvrc, InertialErrorConfig(mass_rel=0.1, seed=4))
+    config = LiftMotionConfig()
+    for robot in (jvrc.with_point_masses(loads), believed.with_point_masses(loads)):
+        cached = lift_trajectory(robot, config)
+        np.testing.assert_allclose(
+            cached.positions_rad, solve_lift(robot, config).positions_rad, atol=1e-7
+        )
+    assert len(list((tmp_path / "motions").glob("lift-*.csv"))) == 2

@@ -10,9 +10,9 @@ from exobench.motion.lift import lift_trajectory
 from exobench.motion.recorded_motion import (
     RecordedMotionConfig,
     RecordedMotionError,
+    eased_speed,
     lift_hold_lower,
     recorded_start,
-    uniform_speed,
 )
 from exobench.motion.trajectory import JointTrajectory
 from exobench.robot.dynamics import frame_placement
@@ -54,8 +54,8 @@ def test_the_sequence_is_the_trials_lift_a_hold_and_its_lowering(person_like, tm
     got = sequence.positions_rad
     n_lift = round(t_lift * 100.0) + 1
     # The lift and the lowering are the trial's own, cut to where they move and re-timed.
-    np.testing.assert_allclose(got[:n_lift], uniform_speed(lift), atol=1e-12)
-    np.testing.assert_allclose(got[-n_lift:], uniform_speed(lower)[-n_lift:], atol=1e-12)
+    np.testing.assert_allclose(got[:n_lift], eased_speed(lift), atol=1e-12)
+    np.testing.assert_allclose(got[-n_lift:], eased_speed(lower)[-n_lift:], atol=1e-12)
     # It starts bent, both soles on the floor.
     start = recorded_start(robot, sequence)
     data = robot.create_data()
@@ -64,16 +64,16 @@ def test_the_sequence_is_the_trials_lift_a_hold_and_its_lowering(person_like, tm
     np.testing.assert_allclose(start.joint_positions, got[0])
 
 
-def test_uniform_speed_drops_the_pauses_and_evens_the_steps():
+def test_eased_speed_drops_the_pauses_and_eases_in_and_out():
     # One joint: still, a slow then a fast ramp, still again (a person's pause, move, pause).
     angle = np.concatenate([np.zeros(20), np.linspace(0, 0.2, 30), np.linspace(0.2, 1.0, 10)[1:]])
     samples = np.column_stack([np.concatenate([angle, np.ones(20)]), np.zeros(79)])
-    even = uniform_speed(samples)
-    steps = np.diff(even[:, 0])
-    assert even[0, 0] == pytest.approx(0.0) and even[-1, 0] == pytest.approx(1.0)
-    np.testing.assert_allclose(steps, steps.mean(), rtol=1e-9)
+    eased = eased_speed(samples)
     # The moving part's samples, as many as it had: the pauses are gone.
-    assert even.shape[0] == 39
+    assert eased.shape[0] == 39
+    # Along the arc (here the one joint's angle), the cosine profile: from rest, to rest.
+    profile = 0.5 - 0.5 * np.cos(np.pi * np.linspace(0.0, 1.0, 39))
+    np.testing.assert_allclose(eased[:, 0], profile, atol=1e-9)
 
 
 def test_a_motion_that_does_not_bend_is_refused(jvrc, tmp_path):
@@ -96,3 +96,21 @@ def test_the_device_lifts_the_robot_along_a_recorded_motion(person_like, tmp_pat
     assert summary["fell"] is False
     assert summary["x_max"] >= summary["lift_end_x"] - 0.01
     assert summary["observer_rms_error_pct"] <= 5.0
+
+
+@pytest.mark.parametrize("max_pace", [0.5, 5.0])
+def test_the_tracker_never_outpaces_the_recorded_motion(person_like, tmp_path, max_pace):
+    from exobench.experiments.lift_config import LiftRunConfig
+    from exobench.experiments.lift_setup import LiftSetup
+
+    robot, trial, _, _ = person_like
+    path = tmp_path / "trajectory.csv"
+    trial.save(path)
+    config = LiftRunConfig.model_validate(
+        {"motion": {"trajectory": str(path), "max_pace": max_pace}, "render": False}
+    )
+    setup = LiftSetup(robot, config)
+    # The sequence's own pace is its duration's inverse (x is normalized time).
+    own = 1.0 / setup.path.duration_s
+    cap = config.controller.tracker.max_speed_per_s
+    assert setup.tracker.parameter.max_speed_per_s == pytest.approx(min(cap, max_pace * own))

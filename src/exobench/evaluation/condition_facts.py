@@ -39,6 +39,7 @@ class ConditionFacts:
             assisted joint [°].
         replay_max_error_deg_by_joint: The same for every joint [°].
         replays: Replays run in step 2 (the first and its corrections).
+        replay_kept: Which of them was kept for step 3 (the smallest largest angle gap).
         faults: The device faults injected (`exobench.devices.faults`), one line each.
         fault_starts_s: When each of them starts [s].
         safety_stop: When and why the safety monitor held step 1's tracker (None: it did not).
@@ -59,6 +60,7 @@ class ConditionFacts:
     replay_max_error_deg: float = 0.0
     replay_max_error_deg_by_joint: dict[str, float] = field(default_factory=dict)
     replays: int = 1
+    replay_kept: int = 1
     faults: list[str] = field(default_factory=list)
     fault_starts_s: list[float] = field(default_factory=list)
     safety_stop: str | None = None

@@ -58,8 +58,11 @@ class EvaluationConfig(StrictConfig):
         playback_start_s: When the playback starts [s].
         replay_corrections: Replays of step 2 after the first, each correcting the torques fed
             forward to its servos by what the last one needed (`replay_measured_angles`; 0: one
-            replay with step 1's measured torques fed forward).
-        replay_correction_cutoff_hz: Low-pass cutoff of those corrections [Hz].
+            replay with step 1's measured torques fed forward); the replay that came closest to
+            step 1's angles is kept.
+        replay_correction_cutoff_hz: Low-pass cutoff of the legs' corrections [Hz].
+        replay_inertial_cutoff_hz: Low-pass cutoff of the upper body's corrections, which add
+            the inertial torque of the last replay's angle gap [Hz].
         duration_s: Length of each step [s].
         safety: The safety monitor beside step 1's tracker.
         motion: The built-in lift, or a recorded one (a retargeted trial's ``trajectory.csv``,
@@ -77,8 +80,9 @@ class EvaluationConfig(StrictConfig):
     controller: ControllerConfig = VectorFieldControllerConfig()
     step1: Literal["tracker", "playback"] = "tracker"
     playback_start_s: float = Field(default=3.0, ge=0)
-    replay_corrections: int = Field(default=1, ge=0, le=10)
+    replay_corrections: int = Field(default=2, ge=0, le=10)
     replay_correction_cutoff_hz: float = Field(default=1.0, gt=0.0, le=20.0)
+    replay_inertial_cutoff_hz: float = Field(default=5.0, gt=0.0, le=20.0)
     duration_s: float = Field(default=20.0, gt=0, le=600)
     safety: SafetyMonitorConfig = SafetyMonitorConfig()
     motion: LiftMotionConfig | RecordedMotionConfig | RetargetedTrialConfig = LiftMotionConfig()

@@ -74,6 +74,7 @@ def run_condition(
         show_progress,
         config.replay_correction_cutoff_hz,
         noise_stream=(index, 2),
+        inertial_cutoff_hz=config.replay_inertial_cutoff_hz,
     )
     step2 = replayed.run
     errors_deg = np.degrees(replayed.max_error_rad)
@@ -99,6 +100,7 @@ def run_condition(
             zip(robot.joint_names, errors_deg.tolist(), strict=True)
         ),
         replays=replayed.replays,
+        replay_kept=replayed.kept,
         faults=[fault.describe() for fault in faults],
         fault_starts_s=[fault.start_s for fault in faults],
         safety_stop=(

@@ -107,13 +107,20 @@ class LiftSetup:
             self.field = VectorField(
                 grid, device_share * self.reference.values[:, 0], config.controller.field, joint_rad
             )
+            tracker = config.controller.tracker
+            if isinstance(motion, RecordedMotionConfig):
+                # A recorded motion's balance was checked at its own timing (the retargeting's
+                # ZMP margin): the tracker never drives it faster than `max_pace` times that.
+                fastest = motion.max_pace / self.path.duration_s
+                if fastest < tracker.max_speed_per_s:
+                    tracker = tracker.model_copy(update={"max_speed_per_s": fastest})
             self.tracker = VectorFieldTracker(
                 self.command,
                 self.field,
                 self.observer,
                 self.joint_index,
                 period,
-                config.controller.tracker,
+                tracker,
             )
         else:
             self.tracker = TorqueTrackingController(

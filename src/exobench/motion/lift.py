@@ -98,6 +98,9 @@ def solve_lift(robot: RobotModel, config: LiftMotionConfig, iterations: int = 4)
     lift = np.zeros((n, robot.n_joints))
     target = bent.q.copy()
     dt = 0.05
+    first = robot.nq - robot.n_joints
+    lower = robot.pinocchio.lowerPositionLimit[first:]
+    upper = robot.pinocchio.upperPositionLimit[first:]
     for k in range(n):
         s = _blend(k / (n - 1))
         target[robot.nq - robot.n_joints :] = (1 - s) * bent.joint_positions + s * (
@@ -109,6 +112,14 @@ def solve_lift(robot: RobotModel, config: LiftMotionConfig, iterations: int = 4)
         for _ in range(iterations):
             velocity = pink.solve_ik(configuration, tasks, dt, solver="daqp", limits=limits)
             configuration.integrate_inplace(velocity, dt)
+            # The QP keeps each step inside the limits up to round-off; do not let it pile up
+            # past Pink's tolerance (it refuses the next step then).
+            joints = configuration.q[first:]
+            inside = np.clip(joints, lower, upper)
+            if not np.array_equal(inside, joints):
+                q = configuration.q.copy()
+                q[first:] = inside
+                configuration.update(q)
         lift[k] = robot.joint_positions(configuration.q)
         _check_sample(
             robot, configuration.q, bent.q, config.com_margin_m, k / config.sample_rate_hz
@@ -166,15 +177,16 @@ def _check_sample(
 def lift_trajectory(robot: RobotModel, config: LiftMotionConfig | None = None) -> JointTrajectory:
     """The lift for ``robot``, from the cache when it was solved before.
 
-    Cached in exobench's cache folder under a hash of the config and the robot (URDF, point
-    masses), as a trajectory file; the trajectory returned is always the file's, so a cold and
-    a warm cache give the same numbers.
+    Cached in exobench's cache folder under a hash of the config and the robot (URDF, its
+    inertial parameters, point masses), as a trajectory file; the trajectory returned is always
+    the file's, so a cold and a warm cache give the same numbers.
     """
     config = config or LiftMotionConfig()
     key = json.dumps(
         {
             "config": config.model_dump(mode="json"),
             "urdf": str(robot.urdf_path),
+            "inertias": robot.inertial_parameters(),
             "masses": [(m.name, m.frame, m.mass_kg, m.offset_m) for m in robot.point_masses],
             "version": 1,
         },

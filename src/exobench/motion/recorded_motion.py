@@ -11,8 +11,10 @@ at the bottom (the grasp) and after rising. Kept as they are, the pauses take up
 posture stays put, and the lift is squeezed into a short stretch of ``x`` where ``θ'(x)`` is
 steep, so the tracker's small corrections of ``x`` become large steps of the joint commands. So
 the lift and the lowering are each cut to where they move (the joint-space speed above
-`MOVING_SHARE` of its peak) and re-timed to a constant joint-space speed over the same moving
-duration: every stretch of ``x`` then moves the body alike, as on the built-in lift.
+`MOVING_SHARE` of its peak) and re-timed along their joint-space arc length over the same moving
+duration with the built-in lift's cosine profile: every stretch of ``x`` in the middle moves the
+body alike, and each part starts and ends at rest (a constant speed started and stopped in one
+control period, and the jolt at the end of the rise set the upright robot rocking).
 """
 
 from __future__ import annotations
@@ -51,12 +53,18 @@ class RecordedMotionConfig(StrictConfig):
             person's own share of the torque the assisted joint needs along the trial
             (`exobench chain` writes it from the human analysis); the vector field's curve is
             then the rest, what the device must give (see `VectorFieldControllerConfig`).
+        max_pace: The fastest the vector-field tracker may move along the sequence, as a
+            multiple of the sequence's own pace (its duration's inverse, in ``x`` per second):
+            the retargeting checked the motion's balance at its own timing, and driven faster
+            (the tracker's own cap, 0.1 /s, is 1.3 times a retargeted stoop's pace) the upright
+            robot tipped onto its toes at the end of the rise and rocked heel to toe [-].
     """
 
     trajectory: Path
     hold_duration_s: float = Field(default=4.0, gt=0, le=60)
     min_depth_m: float = Field(default=0.1, gt=0)
     own_share: Path | None = None
+    max_pace: float = Field(default=1.0, gt=0.0, le=10.0)
 
 
 MOVING_SHARE = 0.05
@@ -176,10 +184,13 @@ def own_share_along(trajectory: JointTrajectory, frames: FloatArray, own_share: 
 
 
 def moving_part_frames(samples: FloatArray) -> FloatArray:
-    """Where `uniform_speed` samples a part of a motion: fractional indices into ``samples``.
+    """Where `eased_speed` samples a part of a motion: fractional indices into ``samples``.
 
     The part is cut to where it moves (joint-space speed above `MOVING_SHARE` of its peak) and
-    sampled as many times as it has samples, evenly in joint-space arc length.
+    sampled as many times as it has samples along its joint-space arc length with the built-in
+    lift's cosine profile, ``s(u) = (1 − cos πu)/2``: evenly in the middle, from and to rest at
+    its ends (constant speed started and stopped the motion in one period, and the jolt at the
+    lift's end set the upright robot rocking on its soles).
     """
     steps = np.linalg.norm(np.diff(samples, axis=0), axis=1)
     if steps.size == 0 or steps.max() <= 0.0:
@@ -187,7 +198,7 @@ def moving_part_frames(samples: FloatArray) -> FloatArray:
     moving = np.flatnonzero(steps > MOVING_SHARE * steps.max())
     first, last = int(moving[0]), int(moving[-1]) + 1
     arc = np.concatenate([[0.0], np.cumsum(steps[first:last])])
-    even = np.linspace(0.0, arc[-1], last - first + 1)
+    even = arc[-1] * (0.5 - 0.5 * np.cos(np.pi * np.linspace(0.0, 1.0, last - first + 1)))
     # Arc length is increasing but may stall on a sample that does not move; keep the first.
     keep = np.concatenate([[True], np.diff(arc) > 0])
     index = np.arange(first, last + 1, dtype=float)
@@ -203,8 +214,11 @@ def at_frames(samples: FloatArray, frames: FloatArray) -> FloatArray:
     )
 
 
-def uniform_speed(samples: FloatArray) -> FloatArray:
-    """A part of a motion cut to where it moves and re-timed to constant joint-space speed.
+def eased_speed(samples: FloatArray) -> FloatArray:
+    """A part of a motion cut to where it moves and re-timed along its joint-space arc length.
+
+    The built-in lift's cosine profile (`moving_part_frames`): from rest, evenly through the
+    middle, to rest.
 
     Args:
         samples: (samples x joints) evenly timed joint angles [rad].

@@ -99,6 +99,8 @@ class RetargetedTrialConfig(StrictConfig):
         min_depth_m: How far the chest must go down for the trial to count as a lift [m].
         own_share: The person's own share along the trial, on the retargeted time
             (`RecordedMotionConfig`).
+        max_pace: The tracker's fastest pace along it, in multiples of its own
+            (`RecordedMotionConfig`).
     """
 
     session: Path
@@ -107,6 +109,7 @@ class RetargetedTrialConfig(StrictConfig):
     hold_duration_s: float = Field(default=4.0, gt=0, le=60)
     min_depth_m: float = Field(default=0.1, gt=0)
     own_share: Path | None = None
+    max_pace: float = Field(default=1.0, gt=0.0, le=10.0)
 
     def recorded(
         self, robot: RobotModel, progress: Callable[[str], None] | None = None
@@ -122,6 +125,7 @@ class RetargetedTrialConfig(StrictConfig):
             hold_duration_s=self.hold_duration_s,
             min_depth_m=self.min_depth_m,
             own_share=self.own_share,
+            max_pace=self.max_pace,
         )
 
 
@@ -138,6 +142,7 @@ def _digest(session: Path, trial: str, robot: RobotModel, config: RetargetConfig
         "config": config.model_dump(mode="json"),
         "marker_map": config.marker_map.read_text() if config.marker_map else None,
         "urdf": str(robot.urdf_path),
+        "inertias": robot.inertial_parameters(),
         "masses": [(m.name, m.frame, m.mass_kg, m.offset_m) for m in robot.point_masses],
         "version": CACHE_VERSION,
     }

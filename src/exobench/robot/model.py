@@ -107,6 +107,20 @@ class RobotModel:
         """Total mass, point masses included [kg]."""
         return float(pin.computeTotalMass(self.pinocchio))
 
+    def inertial_parameters(self) -> list[float]:
+        """Every body's mass [kg], centre of mass [m] and inertia [kg·m²], as one flat list.
+
+        What a cache of results computed from this model must key on besides the URDF: the
+        same URDF with other inertial parameters (`robot.model_error`'s believed model, point
+        masses) is another model.
+        """
+        values: list[float] = []
+        for inertia in self.pinocchio.inertias:
+            values.append(float(inertia.mass))
+            values.extend(float(v) for v in inertia.lever)
+            values.extend(float(v) for v in np.asarray(inertia.inertia)[np.triu_indices(3)])
+        return values
+
     def create_data(self) -> pin.Data:
         """A fresh Pinocchio data buffer for this model."""
         return self.pinocchio.createData()

@@ -82,11 +82,12 @@ _SATURATED = 0.999
 
 @dataclass(frozen=True)
 class ReplayResult:
-    """The last replay and how closely it reached step 1.
+    """The replay kept and how closely it reached step 1.
 
     Attributes:
-        run: The last replay's run.
-        max_error_rad: Largest ``|θ₁ − θ₂|`` over the replay, per joint (robot order) [rad].
+        run: The kept replay's run (the closest that neither fell nor saturated a motor).
+        max_error_rad: Largest ``|θ₁ − θ₂|`` over the kept replay, per joint (robot order)
+            [rad].
         replays: How many replays were run.
         kept: Which replay was kept (1: the first) [-].
     """
@@ -160,7 +161,7 @@ def replay_measured_angles(
             no two replays, and no replay and step 1, share a noise sample.
 
     Returns:
-        The replay kept (the smallest largest gap) and its error.
+        The replay kept (see the module) and its error.
     """
     robot = scenario.robot
     names = robot.joint_names

@@ -256,9 +256,9 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
     return 0
 
 
-def _shown(value: float | None, scale: float, unit: str) -> str:
+def _shown(value: float | None, scale: float, unit: str, digits: int = 1) -> str:
     """A figure scaled to its unit, or ``none``."""
-    return "none" if value is None else f"{scale * value:.1f} {unit}"
+    return "none" if value is None else f"{scale * value:.{digits}f} {unit}"
 
 
 def _cmd_contact(args: argparse.Namespace) -> int:
@@ -272,12 +272,11 @@ def _cmd_contact(args: argparse.Namespace) -> int:
     check_new_run_directory(args.out, args.overwrite, _inputs(args))
     summary = run_contact(config, args.out, overwrite=args.overwrite, show_progress=not args.quiet)
 
-    accuracy = summary["link_accuracy"]
     print(
         f"{summary['probe']} on {summary['link']}: detected after "
         f"{_shown(summary['detection_latency_s'], 1000, 'ms')}, force error "
         f"{_shown(summary['force_error_N'], 1, 'N')} (median), link right "
-        f"{'none' if accuracy is None else f'{100 * accuracy:.0f} %'} of the contact time, "
+        f"{_shown(summary['link_accuracy'], 100, '%', 0)} of the contact time, "
         f"point error {_shown(summary['point_error_median_m'], 1000, 'mm')} (median), "
         f"false detections {_shown(summary['false_positive_s'], 1000, 'ms')}"
     )
@@ -298,10 +297,9 @@ def _cmd_contact_sweep(args: argparse.Namespace) -> int:
     check_new_run_directory(args.out, args.overwrite, _inputs(args))
     s = run_contact_sweep(config, args.out, overwrite=args.overwrite, show_progress=not args.quiet)
 
-    accuracy = s["link_accuracy"]
     print(
         f"{s['count']} contacts ({s['fell']} fell): link right "
-        f"{'none' if accuracy is None else f'{100 * accuracy:.0f} %'} of the contact time, "
+        f"{_shown(s['link_accuracy'], 100, '%', 0)} of the contact time, "
         f"point error {_shown(s['point_error_median_m'], 1000, 'mm')} and force error "
         f"{_shown(s['force_error_median_N'], 1, 'N')} (medians), detected after "
         f"{_shown(s['detection_latency_median_s'], 1000, 'ms')}"

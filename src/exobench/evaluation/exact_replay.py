@@ -192,7 +192,8 @@ def replay_measured_angles(
         result = run_scenario(world, steps=times.size - 1, label=tag, show_progress=show_progress)
         return result, result.series
 
-    rate_hz = 1.0 / float(times[1] - times[0])
+    period = float(times[1] - times[0])
+    rate_hz = 1.0 / period
     # Step 1's torques as measured carry its sensor noise; fed forward as they are, the servos
     # would reproduce it as torque in step 2, and the steps' noise would no longer be
     # independent. Low-passed above what the motion contains, they carry the motion only.
@@ -218,7 +219,6 @@ def replay_measured_angles(
         inertia = upper_body_inertia(robot, target, upper, armature)
         slow = butter(2, cutoff_hz / (0.5 * rate_hz))
         fast = butter(2, min(inertial_cutoff_hz / (0.5 * rate_hz), 0.99))
-        period = float(times[1] - times[0])
     for number in range(2, total + 1):
         taken = series[:, torques] - first
         needed = filtfilt(*slow, taken, axis=0, padlen=pad)

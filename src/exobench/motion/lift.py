@@ -103,9 +103,7 @@ def solve_lift(robot: RobotModel, config: LiftMotionConfig, iterations: int = 4)
     upper = robot.pinocchio.upperPositionLimit[first:]
     for k in range(n):
         s = _blend(k / (n - 1))
-        target[robot.nq - robot.n_joints :] = (1 - s) * bent.joint_positions + s * (
-            upright.joint_positions
-        )
+        target[first:] = (1 - s) * bent.joint_positions + s * (upright.joint_positions)
         posture.set_target(target)
         com = center_of_mass(robot, data, configuration.q)
         com_task.set_target(np.array([support[0], support[1], com[2]]))

@@ -241,8 +241,9 @@ class _Problem:
         jacobians = np.empty((n_frames, n_markers, 3, nv))
         placements = np.empty((n_frames, self.model.njoints, 4, 4))
         for t in range(n_frames):
-            positions[t], jacobians[t] = morphed.marker_jacobians(q[t])
-            placements[t] = morphed.joint_placements()
+            positions[t], jacobians[t], placements[t] = morphed.marker_jacobians_and_placements(
+                q[t]
+            )
         _, stretch, rotation = self.terms.from_placements(placements)
         # A missing marker drops out: its residual and its rows are zero in that frame.
         seen = np.all(np.isfinite(markers), axis=2)

@@ -62,20 +62,17 @@ def fit_frame(
         The fitted configuration.
     """
     model = morphed.model
-    seen = np.flatnonzero(np.all(np.isfinite(targets), axis=1))
-    all_seen = seen.size == targets.shape[0]
+    seen_rows = np.flatnonzero(np.all(np.isfinite(targets), axis=1))
+    # Every marker seen (the usual frame): a plain slice, which copies nothing per step.
+    seen = slice(None) if seen_rows.size == targets.shape[0] else seen_rows
     goal = targets[seen]
     q = _clip_joints(model, q0)
     diagonal = np.arange(model.nv)
     lower, upper = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
     for _ in range(iterations):
         positions, jacobians = morphed.marker_jacobians(q)
-        if all_seen:
-            error = (goal - positions).reshape(-1)
-            jacobian = jacobians.reshape(-1, model.nv)
-        else:
-            error = (goal - positions[seen]).reshape(-1)
-            jacobian = jacobians[seen].reshape(-1, model.nv)
+        error = (goal - positions[seen]).reshape(-1)
+        jacobian = jacobians[seen].reshape(-1, model.nv)
         # Joints at a limit and pushed outwards are held (active set), the rest move.
         gradient = jacobian.T @ error
         joints = q[7:]

@@ -178,10 +178,18 @@ class MorphedModel:
         """Every joint's world placement in ``data`` as last computed (joints x 4 x 4)."""
         return np.array([placement.homogeneous for placement in self.data.oMi])
 
-    def _positions_from_joints(self) -> FloatArray:
-        """The markers from the joint placements in ``data.oMi`` (markers x 3) [m]."""
-        placements = self.data.oMi  # one binding lookup, not one per joint
-        carriers = np.array([placements[j].homogeneous for j in self._joints])
+    def _positions_from_joints(self, placements: FloatArray | None = None) -> FloatArray:
+        """The markers from the joint placements (markers x 3) [m].
+
+        Args:
+            placements: Every joint's placement (joints x 4 x 4); None: read the few joints
+                that carry markers from ``data.oMi``.
+        """
+        if placements is None:
+            placed = self.data.oMi  # one binding lookup, not one per joint
+            carriers = np.array([placed[j].homogeneous for j in self._joints])
+        else:
+            carriers = placements[self._joints]
         return np.asarray((carriers[self._joint_of] @ self._offsets)[:, :3, 0])
 
     def marker_positions(self, q: FloatArray) -> FloatArray:
@@ -202,11 +210,29 @@ class MorphedModel:
         """
         pin.computeJointJacobians(self.model, self.data, q)
         p = self._positions_from_joints()
+        return p, self._jacobians_at(p)
+
+    def marker_jacobians_and_placements(
+        self, q: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """`marker_jacobians` and every joint's placement, the placements read once.
+
+        Returns:
+            Positions (markers x 3) [m], Jacobians (markers x 3 x nv) [m/rad, m/m] and the
+            joints' placements (joints x 4 x 4) [m].
+        """
+        pin.computeJointJacobians(self.model, self.data, q)
+        placements = self.joint_placements()
+        p = self._positions_from_joints(placements)
+        return p, self._jacobians_at(p), placements
+
+    def _jacobians_at(self, p: FloatArray) -> FloatArray:
+        """The markers' Jacobians from ``data.J``, the markers at ``p`` (markers x 3 x nv)."""
         shift = self._shift
         shift[:, 0, 4], shift[:, 0, 5] = p[:, 2], -p[:, 1]
         shift[:, 1, 3], shift[:, 1, 5] = -p[:, 2], p[:, 0]
         shift[:, 2, 3], shift[:, 2, 4] = p[:, 1], -p[:, 0]
-        return p, np.matmul(shift, self.data.J) * self._support[:, None, :]
+        return np.asarray(np.matmul(shift, self.data.J) * self._support[:, None, :])
 
 
 def chain_joints(model: pin.Model, joint: int) -> list[int]:

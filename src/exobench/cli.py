@@ -7,15 +7,17 @@ code 2; run directories are written atomically, so a failed command leaves no pa
 from __future__ import annotations
 
 import argparse
+import copy
 import json
 import os
 import signal
 import sys
 import threading
+import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 from exobench import __version__
 from exobench.errors import ConfigError, ExobenchError
@@ -58,12 +60,24 @@ def _cmd_robot_info(args: argparse.Namespace) -> int:
     return 0
 
 
+def _file_data(model: type[Any], path: Path) -> dict[str, Any]:
+    """A config file's mapping, validated on its own before options are laid over it.
+
+    A value the file gets wrong is named even where an option replaces it.
+    """
+    from exobench.io.config_file import load_yaml_mapping, validate_config
+
+    data = load_yaml_mapping(path)
+    validate_config(model, copy.deepcopy(data), str(path))
+    return data
+
+
 def _cmd_sim_stand(args: argparse.Namespace) -> int:
     from exobench.experiments.stand import StandConfig, run_stand
-    from exobench.io.config_file import load_yaml_mapping, validate_config
+    from exobench.io.config_file import validate_config
     from exobench.io.run_directory import check_new_run_directory
 
-    data = load_yaml_mapping(args.config) if args.config else {}
+    data = _file_data(StandConfig, args.config) if args.config else {}
     for key, value in (
         ("duration_s", args.duration),
         ("load_kg_per_wrist", args.load_kg_per_wrist),
@@ -85,10 +99,10 @@ def _cmd_sim_hold(args: argparse.Namespace) -> int:
     from exobench.devices.schedule import parse_schedule
     from exobench.experiments.hold import run_hold
     from exobench.experiments.hold_config import HoldConfig
-    from exobench.io.config_file import load_yaml_mapping, validate_config
+    from exobench.io.config_file import validate_config
     from exobench.io.run_directory import check_new_run_directory
 
-    data = load_yaml_mapping(args.config) if args.config else {}
+    data = _file_data(HoldConfig, args.config) if args.config else {}
     if args.device == "none":
         data["device"] = None
     elif args.device is not None:
@@ -127,10 +141,10 @@ def _cmd_sim_hold(args: argparse.Namespace) -> int:
 def _cmd_run(args: argparse.Namespace) -> int:
     from exobench.experiments.lift_config import LiftRunConfig
     from exobench.experiments.lift_run import run_lift
-    from exobench.io.config_file import load_yaml_mapping, validate_config
+    from exobench.io.config_file import validate_config
     from exobench.io.run_directory import check_new_run_directory
 
-    data = load_yaml_mapping(args.config)
+    data = _file_data(LiftRunConfig, args.config)
     if args.controller is not None:
         data["controller"] = {"type": args.controller}
     if args.duration is not None:
@@ -152,9 +166,33 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return _report_run(summary.as_json(), keys, config.render, args.out)
 
 
+def _options_config(model: type[Any], flags: dict[str, str], **values: Any) -> Any:
+    """A config built from command-line options; a value it refuses names its option.
+
+    Args:
+        model: The config class.
+        flags: Each field's option (``{"frame_step": "--frame-step"}``).
+        **values: The fields' values.
+
+    Raises:
+        ConfigError: Naming the option, its value and why it is refused.
+    """
+    from pydantic import ValidationError
+
+    try:
+        return model(**values)
+    except ValidationError as error:
+        item = error.errors()[0]
+        field = str(item["loc"][0]) if item["loc"] else ""
+        flag = flags.get(field, field)
+        raise ConfigError(
+            f"{flag} {values.get(field)!s}: {item['msg']}", hint=f"see `exobench --help` for {flag}"
+        ) from None
+
+
 def _inputs(args: argparse.Namespace) -> list[Path]:
     """The files a command reads (its config, session, recording, marker map)."""
-    names = ("config", "session", "input", "markers")
+    names = ("config", "session", "input", "markers", "urdf", "description")
     return [value for name in names if isinstance(value := getattr(args, name, None), Path)]
 
 
@@ -321,6 +359,16 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
     if args.out.parent and not args.out.parent.exists():
         raise ExobenchError(f"folder {args.out.parent} does not exist", hint="create it first")
+    if not args.out.parent.is_dir():
+        raise ExobenchError(
+            f"cannot write {args.out}: {args.out.parent} is not a folder",
+            hint="give --out a JSON file's path in a folder",
+        )
+    if not os.access(args.out.parent, os.W_OK | os.X_OK):
+        raise ExobenchError(
+            f"cannot write {args.out}: {args.out.parent} is not writable",
+            hint="give --out a path in a folder you can write to",
+        )
     if args.out.is_dir():
         # Found before minutes of measuring, not after.
         raise ExobenchError(f"{args.out} is a folder", hint="give --out a JSON file's path")
@@ -396,8 +444,12 @@ def _cmd_chain(args: argparse.Namespace) -> int:
     from exobench.io.run_directory import check_new_run_directory
 
     check_new_run_directory(args.out, args.overwrite, _inputs(args))
-    config = PersonToRobotConfig(
-        trial=args.trial, target_pressure_MPa=args.pressure_MPa, duration_s=args.duration_s
+    config = _options_config(
+        PersonToRobotConfig,
+        {"trial": "--trial", "target_pressure_MPa": "--pressure-MPa", "duration_s": "--duration-s"},
+        trial=args.trial,
+        target_pressure_MPa=args.pressure_MPa,
+        duration_s=args.duration_s,
     )
     summary = run_person_to_robot(
         args.out,
@@ -436,8 +488,12 @@ def _cmd_retarget(args: argparse.Namespace) -> int:
         )
     if args.load_kg is not None:
         recording = replace(recording, load_kg=args.load_kg)
-    config = RetargetConfig(
-        marker_map=args.markers, frame_step=args.frame_step, up_axis=args.up_axis
+    config = _options_config(
+        RetargetConfig,
+        {"marker_map": "--markers", "frame_step": "--frame-step", "up_axis": "--up-axis"},
+        marker_map=args.markers,
+        frame_step=args.frame_step,
+        up_axis=args.up_axis,
     )
     check_new_run_directory(args.out, args.overwrite, _inputs(args))
     done = retarget_recording(
@@ -457,9 +513,30 @@ def _cmd_retarget(args: argparse.Namespace) -> int:
     return 0
 
 
+class _OneLineParser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line, as every other error of the command."""
+
+    def error(self, message: str) -> NoReturn:
+        print(f"exobench: error: {message} (see `{self.prog} --help`)", file=sys.stderr)
+        raise SystemExit(EXIT_USAGE)
+
+
+def _one_line_warning(
+    message: Warning | str,
+    category: type[Warning],
+    filename: str,
+    lineno: int,
+    file: Any = None,
+    line: str | None = None,
+) -> None:
+    """Print a warning as one line, ``exobench: warning: ...``, not as a source excerpt."""
+    text = " ".join(str(message).split())
+    print(f"exobench: warning: {text}", file=sys.stderr)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``exobench`` command."""
-    parser = argparse.ArgumentParser(
+    parser = _OneLineParser(
         prog="exobench",
         description="Measure what a wearable assistive device does, on a humanoid robot "
         "that reproduces human motion (simulated: MuJoCo + JVRC-1).",
@@ -743,7 +820,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     if threading.current_thread() is threading.main_thread():
         previous = signal.signal(signal.SIGTERM, _terminate)
     try:
-        return handler(args)
+        with warnings.catch_warnings():
+            warnings.showwarning = _one_line_warning
+            return handler(args)
     except ExobenchError as error:
         print(f"exobench: error: {error.one_line()}", file=sys.stderr)
         return EXIT_USAGE

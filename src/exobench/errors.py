@@ -75,6 +75,10 @@ class ChannelNotFoundError(DataFileError):
     """A marker, EMG channel or table column asked for is not in the recording."""
 
 
+class ForcePlateMismatchError(DataFileError):
+    """Force plates that do not fit their trial (they miss part of it, or do not carry the body)."""
+
+
 class MarkerGapError(DataFileError):
     """Markers have gaps (NaN) too long to fill by interpolation."""
 

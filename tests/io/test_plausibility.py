@@ -168,3 +168,71 @@ def test_a_gap_in_a_motion_is_named(tmp_path):
     write_opensim_table(path, "ik", ["hip_flexion_r", "pelvis_tx"], times, values)
     with pytest.raises(DataFileError, match="'hip_flexion_r' is NaN at row 18"):
         read_motion(path)
+
+
+def test_a_marker_leaping_faster_than_a_body_is_refused_a_fast_hand_is_not(tmp_path):
+    from exobench.io.plausibility import MARKER_SPEED_MAX_M_PER_S, check_marker_speed
+
+    body = _body()
+    # A hand at 30 m/s (faster than a pitcher's) passes; one frame 1 m off does not.
+    fast = body.positions_m.copy()
+    fast[:, 3, 0] += 30.0 * np.arange(body.n_frames) / body.rate_hz
+    check_marker_speed(tmp_path / "f.trc", body.names, fast, body.rate_hz)
+    corrupt = body.positions_m.copy()
+    corrupt[57, 4] += [1.0, 0.0, 0.0]
+    with pytest.raises(DataFileError, match=r"'M4' leaps 1 m between frames 57 and 58"):
+        check_marker_speed(tmp_path / "c.trc", body.names, corrupt, body.rate_hz)
+    assert MARKER_SPEED_MAX_M_PER_S > 30.0
+
+
+def test_time_that_jumps_is_missing_frames(tmp_path):
+    from exobench.io.plausibility import check_time_column
+
+    times = np.arange(100) * 0.01
+    check_time_column(tmp_path / "a.trc", times, 100.0, "DataRate")
+    with pytest.raises(DataFileError, match=r"time jumps from 0.49 s to 0.8 s after sample 50"):
+        check_time_column(tmp_path / "a.trc", np.delete(times, range(50, 80)), 100.0)
+    with pytest.raises(DataFileError, match="DataRate 0 Hz is not a sampling rate"):
+        check_time_column(tmp_path / "a.trc", times, 0.0, "DataRate")
+
+
+def test_more_frames_than_declared_is_an_error_fewer_a_warning(tmp_path):
+    from exobench.io.warnings import DataFileWarning
+
+    path = tmp_path / "m.trc"
+    write_trc(path, _body())
+    _edit(path, "\t200\t10\t", "\t150\t10\t")
+    with pytest.raises(DataFileError, match="NumFrames is 150 but the file holds 200"):
+        read_trc(path)
+    _edit(path, "\t150\t10\t", "\t250\t10\t")
+    with pytest.warns(DataFileWarning, match="declares 250 frames, the file holds 200"):
+        read_trc(path)
+
+
+def test_a_marker_named_twice_is_refused(tmp_path):
+    path = tmp_path / "m.trc"
+    write_trc(path, _body())
+    _edit(path, "\tM3\t", "\tM2\t")
+    with pytest.raises(DataFileError, match="marker M2 is named twice"):
+        read_trc(path)
+
+
+def test_garbled_c3d_labels_are_refused(tmp_path):
+    from exobench.io.c3d import check_labels
+
+    check_labels(tmp_path / "a.c3d", ["LASI", "Derrick:RFIN", "épaule"], "point")
+    with pytest.raises(DataFileError, match="label 'RT¶½' is garbled"):
+        check_labels(tmp_path / "a.c3d", ["LASI", "RT\xb6\xbd"], "point")
+
+
+def test_table_counts_are_checked_against_the_table(tmp_path):
+    path = tmp_path / "q.mot"
+    times = np.arange(10) * 0.01
+    write_opensim_table(path, "Coordinates", ["a"], times, np.zeros((10, 1)), in_degrees=False)
+    _edit(path, "nColumns=2", "nColumns=3")
+    with pytest.raises(DataFileError, match="nColumns is 3 but the table has 2 columns"):
+        read_opensim_table(path)
+    _edit(path, "nColumns=3", "nColumns=2")
+    _edit(path, "nRows=10", "nRows=4")
+    with pytest.raises(DataFileError, match="nRows is 4 but the file holds 10 rows"):
+        read_opensim_table(path)

@@ -107,7 +107,8 @@ def test_trc_mot_sto_and_emg_csv(data_dir: Path) -> None:
 
 def test_round_trips(tmp_path: Path) -> None:
     rng = np.random.default_rng(0)
-    positions = rng.normal(size=(20, 3, 3))
+    # Three markers a body apart, each moving a few millimetres per frame.
+    positions = rng.normal(size=(1, 3, 3)) + np.cumsum(0.005 * rng.normal(size=(20, 3, 3)), axis=0)
     positions[4:6, 1] = np.nan
     markers = MarkerData(("A", "B", "C"), positions, 100.0)
     write_trc(tmp_path / "m.trc", markers)

@@ -101,3 +101,23 @@ def test_generic_description_loads_any_urdf():
     robot = load_robot_model(generic_description(jvrc1_description().urdf))
     assert robot.description.name == "jvrc1"
     assert robot.n_joints == 44 and robot.soles == {}
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "message"),
+    [
+        ('<parent link="PELVIS_S"/>', '<parent link="NOWHERE"/>', "parent link 'NOWHERE'"),
+        ('<link name="R_KNEE_S">', '<link name="R_HIP_Y_S">', "link R_HIP_Y_S is defined twice"),
+        ('<joint name="R_KNEE"', '<joint name="R_HIP_Y"', "joint R_HIP_Y is defined twice"),
+    ],
+)
+def test_a_urdf_that_is_not_one_tree_is_named(tmp_path, old, new, message):
+    from exobench.errors import RobotModelError
+
+    source = jvrc1_description().urdf
+    text = source.read_text().replace("package://jvrc_description/", f"{source.parents[1]}/")
+    assert old in text
+    urdf = tmp_path / "robot.urdf"
+    urdf.write_text(text.replace(old, new, 1))
+    with pytest.raises(RobotModelError, match=message):
+        load_robot_model(jvrc1_description().model_copy(update={"urdf": urdf}))

@@ -111,5 +111,14 @@ def rebuild_report(folder: Path) -> Path:
             f"{folder} is not an evaluation run directory (no summary.json and config.yaml)",
             hint="give the folder that `exobench evaluate` or `exobench demo` wrote",
         )
+    import json
+
+    try:
+        json.loads((folder / "summary.json").read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise RunDirectoryError(
+            f"{folder / 'summary.json'} is not JSON ({error})",
+            hint="run the evaluation again; its summary was damaged",
+        ) from None
     config = load_config(EvaluationConfig, folder / "config.yaml")
     return build_report(folder, condition_robot(config, config.conditions[0].load_kg))

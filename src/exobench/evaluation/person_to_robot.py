@@ -33,7 +33,7 @@ from exobench.io.run_directory import run_directory, write_json, write_resolved_
 from exobench.motion.recorded_motion import RecordedMotionConfig
 from exobench.retarget.outputs import write_retarget
 from exobench.retarget.own_share import write_own_share
-from exobench.retarget.recording import session_recording
+from exobench.retarget.recording import find_marker_trial, session_recording
 from exobench.retarget.retargeting import RetargetConfig
 from exobench.retarget.trial_retargeting import retarget_recording
 from exobench.robot.robot_config import RobotConfig
@@ -85,6 +85,8 @@ def run_person_to_robot(
             (folder / "person").mkdir()
             session = write_synthetic_session(folder / "person", progress=say)
         session = Path(session)
+        # The trial is looked up before minutes of analysis, not after.
+        find_marker_trial(load_session(session), session, config.trial)
         say("the human analysis")
         analysis = analyze_session(load_session(session), session.parent, say)
         (folder / "human").mkdir()

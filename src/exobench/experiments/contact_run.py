@@ -16,11 +16,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pinocchio as pin
 from numpy.typing import NDArray
 from pydantic import Field, field_validator
 
 from exobench.devices.contact_probe import ContactProbe, ContactProbeConfig, ForcePoint
-from exobench.errors import InvalidParameterError
+from exobench.errors import InvalidParameterError, format_choices
 from exobench.estimation.contact.contact_estimator import (
     ContactEstimate,
     ContactEstimator,
@@ -222,6 +223,42 @@ def identified_friction(config: ContactScenarioConfig, robot: RobotModel) -> Flo
     return np.array([identified.get(name, largest) for name in robot.joint_names])
 
 
+PROBE_SURFACE_MARGIN_M = 0.05
+"""How far from its link's mesh (bounding box) a probe's point may be [m]."""
+
+
+def check_probe_point(robot: RobotModel, probe: ContactProbeConfig, meshes: LinkMeshes) -> None:
+    """The probe touches its link: its point lies on or near the link's mesh.
+
+    Raises:
+        InvalidParameterError: If the point is farther than `PROBE_SURFACE_MARGIN_M` from the
+            mesh's bounding box (a point in millimetres, or on another link).
+    """
+    model = robot.pinocchio
+    if not model.existFrame(probe.link) and probe.link not in robot.description.frames:
+        links = [str(f.name) for f in model.frames if f.type == pin.FrameType.BODY]
+        raise InvalidParameterError(
+            f"probe.link '{probe.link}' is neither a link of the robot nor a frame role",
+            hint=f"links: {format_choices(links)}; roles: "
+            f"{format_choices(sorted(robot.description.frames))}",
+        )
+    link = probe.link if model.existFrame(probe.link) else robot.frame_name(probe.link)
+    frame = model.frames[model.getFrameId(link)]
+    mesh = meshes.joint_mesh(int(frame.parentJoint))
+    if mesh is None:
+        return
+    point = frame.placement.act(np.asarray(probe.point_in_link_m, dtype=float))
+    low, high = mesh.bounds
+    distance = float(np.linalg.norm(np.maximum(0.0, np.maximum(low - point, point - high))))
+    if distance > PROBE_SURFACE_MARGIN_M:
+        raise InvalidParameterError(
+            f"probe.point_in_link_m {list(probe.point_in_link_m)} is {distance:.3g} m away from "
+            f"link {link}'s surface",
+            hint=f"give a point on the link, in metres in its frame (within "
+            f"{PROBE_SURFACE_MARGIN_M:g} m of its mesh)",
+        )
+
+
 def contact_thresholds(
     config: ContactScenarioConfig, show_progress: bool = False
 ) -> tuple[RobotModel, FloatArray]:
@@ -238,6 +275,7 @@ def contact_thresholds(
             hint="set sim.fixed_base to false",
         )
     robot = config.robot.load_believed(False, 0.0)
+    check_probe_point(robot, config.probe, LinkMeshes(robot))
     _, calibration = _monitored_run(
         config,
         robot,

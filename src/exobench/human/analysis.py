@@ -29,6 +29,7 @@ from exobench.human.strategy_summary import HumanSummary, summarize_strategy
 from exobench.human.subject_model import subject_model
 from exobench.human.trial_analysis import TrialAnalysis
 from exobench.human.truth_comparison import compare_with_truth
+from exobench.io.file_context import naming_file
 
 FloatArray = NDArray[np.float64]
 
@@ -55,7 +56,10 @@ def _backend_name(session: HumanSessionConfig) -> str:
 
 
 def _trial_analyses(
-    session: HumanSessionConfig, moments: dict[str, TrialMoment], emg: SessionEnvelopes
+    session: HumanSessionConfig,
+    root: Path,
+    moments: dict[str, TrialMoment],
+    emg: SessionEnvelopes,
 ) -> dict[str, TrialAnalysis]:
     """Join each trial's moment with its activities at the frame times."""
     trials = {}
@@ -73,13 +77,16 @@ def _trial_analyses(
                 hint="check the amplifier's gain and the electrodes, or set "
                 "emg.settings.bad_channels: warn to analyse it anyway",
             )
+        with naming_file(root / trial.emg):
+            # The EMG must cover the motion's frames (a shifted file does not).
+            activities = envelope_at(envelope, moment.times_s) / emg.normalization_V
         trials[trial.name] = TrialAnalysis(
             trial,
             moment.times_s,
             moment.trunk_flexion_rad,
             moment.tau_dyn_Nm,
             moment.tau_dyn_bottom_up_Nm,
-            envelope_at(envelope, moment.times_s) / emg.normalization_V,
+            activities,
             moment.marker_rms_m,
             moment.gaps_filled,
             moment.gaps_left,
@@ -106,7 +113,7 @@ def analyze_session(
     human = subject_model(session, root)
     moments = session_moments(human, session, root, say)
     emg = session_envelopes(session, root, say)
-    trials = _trial_analyses(session, moments, emg)
+    trials = _trial_analyses(session, root, moments, emg)
     say("identifying gains")
     no_device = [t.name for t in session.trials if not t.device]
     fit = identify_gains(

@@ -174,6 +174,12 @@ def process_emg(
             integration window.
     """
     selected = emg.select(list(channels))
+    if settings.powerline_hz is not None and settings.powerline_hz >= emg.rate_hz / 2.0:
+        raise SignalError(
+            f"powerline_hz {settings.powerline_hz:g} Hz is above the Nyquist frequency of EMG "
+            f"sampled at {emg.rate_hz:g} Hz",
+            hint="set emg.settings.powerline_hz to the mains frequency (50 or 60 Hz)",
+        )
     if selected.n_samples < 3 * max(1, round(settings.window_s * emg.rate_hz)):
         raise SignalError(
             f"EMG of {selected.n_samples} samples is too short for a "

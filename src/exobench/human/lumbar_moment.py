@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import tempfile
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -11,7 +12,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from exobench.errors import DataFileError
+from exobench.errors import ConfigError, DataFileError, ForcePlateMismatchError
 from exobench.human.body import LUMBAR_FLEXION, HumanModel, with_load_and_device
 from exobench.human.dynamics import lumbar_moment_bottom_up, lumbar_moment_top_down
 from exobench.human.inverse_kinematics import solve_ik
@@ -19,9 +20,16 @@ from exobench.human.kinematics_filter import JointKinematics, smooth_and_differe
 from exobench.human.opensim_backend import opensim_trial
 from exobench.human.recordings import read_ground_wrench, read_markers
 from exobench.human.session import HumanSessionConfig, TrialConfig, worn_device
+from exobench.human.trial_plausibility import (
+    check_markers_move,
+    check_plates_carry_body,
+    check_upright,
+)
+from exobench.io.file_context import naming_file
 from exobench.io.marker_data import MarkerData
 from exobench.io.marker_gaps import fill_marker_gaps
 from exobench.io.opensim_table import read_motion
+from exobench.io.warnings import DataFileWarning
 
 FloatArray = NDArray[np.float64]
 
@@ -59,10 +67,22 @@ def _filled_markers(
             hint="give the trial a markers file (TRC/C3D) or a kinematics .mot",
         )
     markers = read_markers(root / trial.markers)
+    check_markers_move(root / trial.markers, markers)
+    check_upright(root / trial.markers, markers)
     filled = fill_marker_gaps(
         markers if names is None else markers.select(names), session.marker_gap_max_s
     )
     return filled.markers, len(filled.filled), len(filled.unfilled)
+
+
+def _check_cutoff(session: HumanSessionConfig, rate_hz: float, name: str) -> None:
+    """The angles' low-pass fits the recording's rate (found before the inverse kinematics)."""
+    if session.kinematics_cutoff_hz >= rate_hz / 2.0:
+        raise ConfigError(
+            f"kinematics_cutoff_hz {session.kinematics_cutoff_hz:g} Hz is not below half of "
+            f"{name}'s frame rate ({rate_hz:g} Hz)",
+            hint="lower kinematics_cutoff_hz in the session (6 Hz is usual for lifting)",
+        )
 
 
 def _kinematics(
@@ -70,12 +90,16 @@ def _kinematics(
 ) -> tuple[JointKinematics, float | None, int, int]:
     if trial.kinematics is not None:
         table = read_motion(root / trial.kinematics)
-        q = np.column_stack([table.column(name) for name in human.coordinate_names])
+        _check_cutoff(session, 1.0 / float(np.median(np.diff(table.times_s))), trial.kinematics)
+        with naming_file(root / trial.kinematics):
+            q = np.column_stack([table.column(name) for name in human.coordinate_names])
         kinematics = smooth_and_differentiate(table.times_s, q, session.kinematics_cutoff_hz)
         return kinematics, None, 0, 0
     markers, filled, left = _filled_markers(trial, root, session, human.markers)
+    _check_cutoff(session, markers.rate_hz, str(trial.markers))
     ik = solve_ik(human, markers)
-    kinematics = smooth_and_differentiate(ik.times_s, ik.q, session.kinematics_cutoff_hz)
+    with naming_file(root / str(trial.markers)):
+        kinematics = smooth_and_differentiate(ik.times_s, ik.q, session.kinematics_cutoff_hz)
     return kinematics, ik.rms_m, filled, left
 
 
@@ -93,9 +117,24 @@ def exobench_moment(
     say(f"{trial.name}: inverse dynamics")
     bottom_up = None
     if trial.force_plates is not None:
-        bottom_up = lumbar_moment_bottom_up(
-            model, kinematics, read_ground_wrench(root / trial.force_plates, kinematics.times_s)
-        )
+        plates = root / trial.force_plates
+        try:
+            wrench = read_ground_wrench(plates, kinematics.times_s)
+            device = worn_device(session, trial)
+            carried = f"the subject ({session.subject.mass_kg:g} kg), the load "
+            carried += f"({trial.load_kg:g} kg)"
+            carried += f" and the device ({device.mass_kg:g} kg)" if device is not None else ""
+            check_plates_carry_body(plates, wrench.force_N, model.total_mass_kg(), carried)
+        except ForcePlateMismatchError as error:
+            if session.force_plate_mismatch == "error":
+                raise
+            warnings.warn(
+                f"trial {trial.name}: {error.message}; analysed without its force plates",
+                DataFileWarning,
+                stacklevel=2,
+            )
+        else:
+            bottom_up = lumbar_moment_bottom_up(model, kinematics, wrench)
     names = human.coordinate_names
     return TrialMoment(
         times_s=kinematics.times_s,

@@ -13,6 +13,7 @@ from exobench.errors import IdentificationError
 from exobench.human.emg import EmgEnvelope, process_emg, remove_noise_floor
 from exobench.human.recordings import read_emg
 from exobench.human.session import HumanSessionConfig
+from exobench.io.file_context import naming_file
 
 FloatArray = NDArray[np.float64]
 
@@ -54,11 +55,13 @@ def session_envelopes(
     channels = session.emg.channels
     floor = None
     if session.emg.rest is not None and settings.remove_noise_floor:
-        rest = process_emg(read_emg(root / session.emg.rest), channels, settings)
+        with naming_file(root / session.emg.rest):
+            rest = process_emg(read_emg(root / session.emg.rest), channels, settings)
         floor = np.mean(rest.values_V, axis=0)
 
     def envelope_of(path: Path) -> EmgEnvelope:
-        envelope = process_emg(read_emg(path), channels, settings)
+        with naming_file(path):
+            envelope = process_emg(read_emg(path), channels, settings)
         if floor is None:
             return envelope
         values = remove_noise_floor(envelope.values_V, floor)
@@ -80,4 +83,15 @@ def session_envelopes(
         normalization = np.max(envelope_of(root / session.emg.mvc).values_V, axis=0)
     else:
         normalization = np.max(np.vstack([envelopes[t.name].values_V for t in no_device]), axis=0)
+    silent = [name for name, level in zip(channels, normalization, strict=True) if not level > 0]
+    if silent:
+        source = (
+            "the MVC trial" if settings.normalization == "mvc" else "the trials without the device"
+        )
+        raise IdentificationError(
+            f"EMG channel {', '.join(silent)} never rises above the rest recording's level in "
+            f"{source}, so no activity can be normalized",
+            hint="the rest file is louder than the lifts: check that emg.rest is a recording at "
+            "rest, with the same electrodes and gain",
+        )
     return SessionEnvelopes(envelopes, normalization)

@@ -7,11 +7,12 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from exobench.errors import DataFileError
+from exobench.errors import ForcePlateMismatchError
 from exobench.human.dynamics import GroundWrench
 from exobench.io.analog_data import AnalogData
 from exobench.io.c3d import read_c3d
 from exobench.io.emg_csv import read_emg_csv
+from exobench.io.file_context import naming_file
 from exobench.io.marker_data import MarkerData
 from exobench.io.opensim_table import read_opensim_table
 from exobench.io.trc import read_trc
@@ -34,18 +35,20 @@ def read_emg(path: Path) -> AnalogData:
 def read_ground_wrench(path: Path, times_s: NDArray[np.float64]) -> GroundWrench:
     """The ground reaction of an OpenSim external-loads table, at ``times_s`` (linear)."""
     table = read_opensim_table(path)
-    force = np.column_stack([table.column(f"ground_force_v{a}") for a in "xyz"])
-    cop = np.column_stack([table.column(f"ground_force_p{a}") for a in "xyz"])
-    free = np.column_stack([table.column(f"ground_torque_{a}") for a in "xyz"])
+    with naming_file(path):
+        force = np.column_stack([table.column(f"ground_force_v{a}") for a in "xyz"])
+        cop = np.column_stack([table.column(f"ground_force_p{a}") for a in "xyz"])
+        free = np.column_stack([table.column(f"ground_torque_{a}") for a in "xyz"])
     if len(table.times_s) != len(times_s) or np.max(np.abs(table.times_s - times_s)) > 1e-6:
         # Interpolation would hold the first or last sample over a motion the plates did not
         # record: a misaligned plate file is refused, not clamped.
         step = float(np.median(np.diff(table.times_s))) if table.times_s.size > 1 else 0.0
         if times_s[0] < table.times_s[0] - step or times_s[-1] > table.times_s[-1] + step:
-            raise DataFileError(
+            raise ForcePlateMismatchError(
                 f"{path}: the force plates cover {table.times_s[0]:.3f}–{table.times_s[-1]:.3f} "
                 f"s, the motion {times_s[0]:.3f}–{times_s[-1]:.3f} s",
-                hint="give the plates' file of this trial, on the motion's time base",
+                hint="give the plates' file of this trial, on the motion's time base (or set "
+                "force_plate_mismatch: warn to analyse the trial without them)",
             )
         force = np.column_stack([np.interp(times_s, table.times_s, c) for c in force.T])
         cop = np.column_stack([np.interp(times_s, table.times_s, c) for c in cop.T])

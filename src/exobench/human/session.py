@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from exobench.human.body import HumanPointMass
 from exobench.human.emg_settings import EmgSettings
@@ -23,13 +23,17 @@ class SubjectConfig(StrictConfig):
     )
 
 
+BodyOffset = Annotated[float, Field(ge=-1.0, le=1.0)]
+"""A coordinate on a body segment [m]: past a metre, it is millimetres or another frame."""
+
+
 class WornDeviceConfig(StrictConfig):
     """The device as inverse dynamics sees it: a point mass on the body (METHOD.md Ch. 2.2)."""
 
-    mass_kg: float = Field(ge=0, description="the device's mass [kg]")
+    mass_kg: float = Field(ge=0, le=50, description="the device's mass [kg]")
     segment: str = Field("torso", description="the segment carrying it")
-    offset_m: tuple[float, float, float] = Field(
-        (-0.15, 0.0, 0.25), description="its position in the segment's frame [m]"
+    offset_m: tuple[BodyOffset, BodyOffset, BodyOffset] = Field(
+        (-0.15, 0.0, 0.25), description="its position in the segment's frame [m], within 1 m"
     )
 
 
@@ -37,6 +41,13 @@ class EmgSessionConfig(StrictConfig):
     """Which EMG channels are the erector spinae, and how to process them."""
 
     channels: tuple[str, ...] = Field(min_length=1, description="EMG channel names")
+
+    @field_validator("channels")
+    @classmethod
+    def _unique_channels(cls, channels: tuple[str, ...]) -> tuple[str, ...]:
+        require_unique(list(channels), "EMG channel names")
+        return channels
+
     settings: EmgSettings = Field(default_factory=EmgSettings)
     rest: str | None = Field(None, description="EMG file of the subject at rest (noise floor)")
     mvc: str | None = Field(None, description="EMG file of a maximal contraction")
@@ -46,7 +57,7 @@ class TrialConfig(StrictConfig):
     """One recorded lift."""
 
     name: str
-    load_kg: float = Field(ge=0, description="mass of the load in the hands [kg]")
+    load_kg: float = Field(ge=0, le=100, description="mass of the load in the hands [kg]")
     device: bool = Field(description="whether the device was worn and on")
     markers: str | None = Field(None, description="TRC or C3D file of the markers")
     kinematics: str | None = Field(
@@ -103,6 +114,12 @@ class HumanSessionConfig(StrictConfig):
     kinematics_cutoff_hz: float = Field(6.0, gt=0, description="low-pass of joint angles [Hz]")
     assumption2_threshold: float = Field(
         0.15, gt=0, lt=1, description="ratio mean below which the user is judged relaxed"
+    )
+    force_plate_mismatch: Literal["error", "warn"] = Field(
+        "error",
+        description="force plates that miss part of a trial's motion or do not carry the "
+        "person's weight: an error, or a warning and the trial analysed without them (no "
+        "bottom-up moment)",
     )
 
     @model_validator(mode="after")

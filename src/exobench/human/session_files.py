@@ -9,6 +9,9 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
+
+import numpy as np
 
 from exobench.errors import DataFileError
 from exobench.human.session import HumanSessionConfig
@@ -72,5 +75,34 @@ def check_session_files(session: HumanSessionConfig, root: Path) -> None:
         if missing:
             raise DataFileError(
                 f"the truth file {path} lacks {', '.join(missing)}",
+                hint="write it again with `exobench human synth`, or drop truth: from the session",
+            )
+        _check_truth_series(path, truth, session)
+
+
+def _check_truth_series(path: Path, truth: dict[str, Any], session: HumanSessionConfig) -> None:
+    """Each device trial's truth holds finite series of one length."""
+    for trial in session.trials:
+        if not trial.device:
+            continue
+        entry = truth["trials"][trial.name]
+        lengths = set()
+        for key in TRUTH_TRIAL_KEYS:
+            try:
+                series = np.asarray(entry[key], dtype=float)
+            except (TypeError, ValueError):
+                series = np.full(0, np.nan)
+            if series.ndim != 1 or series.size < 2 or not np.all(np.isfinite(series)):
+                raise DataFileError(
+                    f"the truth file {path}: trials.{trial.name}.{key} is not a series of "
+                    "finite numbers",
+                    hint="write it again with `exobench human synth`, or drop truth: from the "
+                    "session",
+                )
+            lengths.add(series.size)
+        if len(lengths) > 1:
+            raise DataFileError(
+                f"the truth file {path}: the series of trials.{trial.name} differ in length "
+                f"({', '.join(str(n) for n in sorted(lengths))})",
                 hint="write it again with `exobench human synth`, or drop truth: from the session",
             )

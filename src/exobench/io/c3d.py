@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import unicodedata
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -14,7 +15,11 @@ from exobench.io.analog_data import AnalogData, unit_to_si
 from exobench.io.force_plate import ForcePlateData
 from exobench.io.input_file import require_input_file
 from exobench.io.marker_data import MarkerData
-from exobench.io.plausibility import check_finite_or_missing, check_marker_extent
+from exobench.io.plausibility import (
+    check_finite_or_missing,
+    check_marker_extent,
+    check_marker_speed,
+)
 
 # POINT groups that hold model outputs (joint angles, forces, ...) rather than positions.
 _MODEL_OUTPUT_GROUPS = ("ANGLES", "FORCES", "MOMENTS", "POWERS")
@@ -68,6 +73,29 @@ def _labels(group: dict[str, Any], count: int, stem: str) -> list[str]:
             seen[label] = 0
         unique.append(label)
     return unique
+
+
+def _garbled(label: str) -> bool:
+    """Whether a label holds what no software writes.
+
+    That is control characters, or the Latin-1 symbols (U+0080 to U+00BF) that inverted ASCII
+    bytes become.
+    """
+    return any(unicodedata.category(c).startswith("C") or "\x80" <= c <= "\xbf" for c in label)
+
+
+def check_labels(path: Path, labels: list[str], what: str) -> None:
+    """Labels that are text, not bytes of a damaged parameter section.
+
+    Raises:
+        DataFileError: Naming the first garbled label.
+    """
+    bad = next((label for label in labels if _garbled(label)), None)
+    if bad is not None:
+        raise DataFileError(
+            f"{path}: the {what} label {bad!r} is garbled (the parameter section is damaged)",
+            hint="copy or export the recording again",
+        )
 
 
 def _parameter(group: dict[str, Any], key: str, default: Any) -> Any:
@@ -150,6 +178,7 @@ def read_c3d(path: Path | str) -> C3dRecording:
     points = np.asarray(data["points"], dtype=float)
     n_points, n_frames = points.shape[1], points.shape[2]
     labels = _labels(point_group, n_points, "point")
+    check_labels(path, labels, "point")
     declared = int(header["points"]["last_frame"]) - int(header["points"]["first_frame"]) + 1
     if n_frames < declared:
         raise DataFileError(
@@ -190,6 +219,13 @@ def read_c3d(path: Path | str) -> C3dRecording:
     marker_columns = [i for i, name in enumerate(labels) if name not in model_names]
     check_finite_or_missing(path, positions[:, marker_columns, :], "the marker data")
     check_marker_extent(path, positions[:, marker_columns, :], point_unit)
+    if point_rate > 0:
+        check_marker_speed(
+            path,
+            tuple(labels[i] for i in marker_columns),
+            positions[:, marker_columns, :],
+            point_rate,
+        )
     first_frame = int(header["points"]["first_frame"])
     first_time = first_frame / point_rate if point_rate > 0 else 0.0
     markers = MarkerData(

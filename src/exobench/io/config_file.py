@@ -9,20 +9,42 @@ keys given twice (YAML takes the last silently), and files that are not UTF-8.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, TypeVar
+from types import UnionType
+from typing import Any, TypeVar, Union, get_args, get_origin
 
 import yaml
-from pydantic import BaseModel, ConfigDict, ValidationError
+from pydantic import BaseModel, ConfigDict, ValidationError, model_validator
 
 from exobench.errors import ConfigError
 
 ConfigT = TypeVar("ConfigT", bound="StrictConfig")
 
 
+def _is_number_field(annotation: Any) -> bool:
+    """Whether a field takes a number (``float``, ``int``, or one of them or None)."""
+    options = (
+        get_args(annotation) if get_origin(annotation) in (Union, UnionType) else (annotation,)
+    )
+    return bool not in options and any(option in (float, int) for option in options)
+
+
 class StrictConfig(BaseModel):
-    """Base of every config object: immutable, unknown keys and non-finite numbers rejected."""
+    """Base of every config object: immutable, unknown keys and non-finite numbers rejected.
+
+    A yes/no where a number is due is rejected too (pydantic would read ``true`` as 1).
+    """
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_yes_or_no_for_a_number(cls, data: Any) -> Any:
+        if isinstance(data, dict):
+            for name, field in cls.model_fields.items():
+                value = data.get(field.alias or name)
+                if isinstance(value, bool) and _is_number_field(field.annotation):
+                    raise ValueError(f"{name}: a number is needed, not {str(value).lower()}")
+        return data
 
 
 def require_unique(names: list[str], what: str) -> None:
@@ -72,12 +94,22 @@ def format_validation_error(error: ValidationError, source: str) -> str:
         A single line such as ``"stand.yaml: sim.physics_dt_s: Input should be greater than 0"``.
     """
     parts = []
-    for item in error.errors():
-        location = ".".join(str(p) for p in item["loc"]) or "<root>"
+    items = error.errors()
+    for item in items:
+        inside = tuple(item["loc"])
+        if item["type"] == "too_short" and any(
+            tuple(other["loc"])[: len(inside)] == inside and len(other["loc"]) > len(inside)
+            for other in items
+        ):
+            # A sequence whose bad items were dropped is then "too short": the items' own
+            # errors say what is wrong.
+            continue
+        location = ".".join(str(p) for p in item["loc"])
+        message = str(item["msg"]).removeprefix("Value error, ")
         if item["type"] == "extra_forbidden":
             parts.append(f"unknown key '{location}'")
         else:
-            parts.append(f"{location}: {item['msg']}")
+            parts.append(f"{location}: {message}" if location else message)
     return f"{source}: " + "; ".join(parts)
 
 

@@ -12,6 +12,10 @@ from exobench.io.analog_data import AnalogData, unit_to_si
 from exobench.io.input_file import require_input_file
 from exobench.io.text_rows import numeric_row
 
+MIN_EMG_RMS_V = 1e-7
+"""An EMG channel's RMS is never below an amplifier's input noise (about 1 µV): below 0.1 µV,
+the unit is wrong [V]."""
+
 MAX_EMG_V = 1.0
 """Largest EMG reading taken as volts: ±10 mV at the skin, ×100 amplified at most [V]."""
 
@@ -79,6 +83,12 @@ def read_emg_csv(path: Path | str, time_column: str = "time") -> AnalogData:
         names.append(name)
         units.append(si_unit)
         factors.append(factor)
+    repeated = sorted({n for n in names if names.count(n) > 1})
+    if repeated:
+        raise DataFileError(
+            f"{path}: channel {', '.join(repeated)} is named twice in the header",
+            hint="give every channel its own name (rename or drop the copy)",
+        )
     channels = [c for c in range(len(header)) if c != time_index]
     values = table[:, channels] * np.asarray(factors)[None, :]
     # Surface EMG stays within ±10 mV at the electrodes (±1 V after a ×100 amplifier at most);
@@ -90,6 +100,15 @@ def read_emg_csv(path: Path | str, time_column: str = "time") -> AnalogData:
             f"{path}: channel '{channel}' reaches {peak:.3g} V, beyond any surface EMG "
             f"({MAX_EMG_V:g} V)",
             hint="the values are likely in mV: write the unit after the name, 'name [mV]'",
+        )
+    rms = np.sqrt(np.mean(values**2, axis=0)) if values.size else np.zeros(0)
+    faint = np.flatnonzero((rms > 0) & (rms < MIN_EMG_RMS_V))
+    if faint.size:
+        channel = int(faint[0])
+        raise DataFileError(
+            f"{path}: channel '{names[channel]}' has an RMS of {rms[channel]:.3g} V, below any "
+            f"EMG amplifier's noise floor ({MIN_EMG_RMS_V:g} V)",
+            hint="the unit is likely wrong (volts labelled mV?): fix the unit after the name",
         )
     return AnalogData(tuple(names), values, 1.0 / step, tuple(units), float(times[0]))
 

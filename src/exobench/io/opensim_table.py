@@ -116,14 +116,32 @@ def read_opensim_table(path: Path | str) -> OpenSimTable:
     if not rows:
         raise DataFileError(f"{path} holds no rows", hint="the file is truncated")
     table = np.asarray(rows)
+    declared_columns = header.get("nColumns")
+    if declared_columns is not None and declared_columns != str(len(columns)):
+        raise DataFileError(
+            f"{path}: the header's nColumns is {declared_columns} but the table has "
+            f"{len(columns)} columns",
+            hint="fix nColumns, or export the table again",
+        )
     declared = header.get("nRows")
-    if declared is not None and declared.isdigit() and int(declared) != len(rows):
-        warnings.warn(
-            f"{path.name}: header declares {declared} rows, the file holds {len(rows)}",
-            DataFileWarning,
-            stacklevel=2,
+    if declared is not None and not declared.isdigit():
+        raise DataFileError(
+            f"{path}: the header's nRows={declared} is not a row count",
+            hint="fix nRows, or export the table again",
+        )
+    if declared is not None and int(declared) < len(rows):
+        raise DataFileError(
+            f"{path}: the header's nRows is {declared} but the file holds {len(rows)} rows",
+            hint="fix nRows, or export the table again",
         )
     check_finite_or_missing(path, table, "the table")
+    gaps = np.argwhere(np.isnan(table))
+    if gaps.size:
+        row, column = (int(v) for v in gaps[0])
+        raise DataFileError(
+            f"{path}: column '{columns[column]}' is NaN at row {row + 1}",
+            hint="a table needs a number in every cell: fill or cut the gap",
+        )
     check_time_column(path, table[:, 0], None)
     values = table[:, 1:]
     names = tuple(columns[1:])
@@ -131,6 +149,14 @@ def read_opensim_table(path: Path | str) -> OpenSimTable:
     if degrees is not None and degrees.lower() not in ("yes", "no"):
         raise DataFileError(
             f"{path}: inDegrees={degrees} is neither yes nor no", hint="write inDegrees=yes or no"
+        )
+    if declared is not None and int(declared) > len(rows):
+        # Cut at a row's end (shared test tables are cut so): read, with a warning, once the
+        # file is otherwise sound.
+        warnings.warn(
+            f"{path.name}: header declares {declared} rows, the file holds {len(rows)}",
+            DataFileWarning,
+            stacklevel=2,
         )
     angular = np.array([not is_translation(c) for c in names], dtype=bool)
     if (degrees or "no").lower() == "yes":
@@ -147,13 +173,6 @@ def read_motion(path: Path | str) -> OpenSimTable:
             that says ``inDegrees=no``).
     """
     table = read_opensim_table(path)
-    gaps = np.argwhere(np.isnan(table.values))
-    if gaps.size:
-        row, column = (int(v) for v in gaps[0])
-        raise DataFileError(
-            f"{path}: coordinate '{table.columns[column]}' is NaN at row {row + 1}",
-            hint="a motion needs every coordinate at every row: fill or cut the gap",
-        )
     angular = [i for i, c in enumerate(table.columns) if not is_translation(c)]
     check_angle_range(
         Path(path), tuple(table.columns[i] for i in angular), table.values[:, angular]

@@ -27,16 +27,38 @@ BODY_EXTENT_M = (0.1, 4.0)
 FRAME_EXTENT_M = (0.02, 20.0)
 """Range no single frame's spread leaves: markers a body apart, inside a laboratory [m]."""
 
+MAX_STEP_JITTER = 0.5
+"""How much longer than the usual one a time step may be before frames count as missing [-]."""
+
+MARKER_SPEED_MAX_M_PER_S = 40.0
+"""No marker on a body moves faster (a pitcher's hand reaches about 25 m/s) [m/s]."""
+
 ANGLE_LIMIT_RAD = 2.0 * np.pi
 """No body coordinate in radians goes past a full turn; past it, the values are degrees."""
 
 
-def check_time_column(path: Path, times_s: FloatArray, declared_rate_hz: float | None) -> None:
-    """The time column increases, and its step matches the declared rate.
+def check_time_column(
+    path: Path, times_s: FloatArray, declared_rate_hz: float | None, rate_name: str = "rate"
+) -> None:
+    """The time column increases at a steady step, which matches the declared rate.
+
+    Args:
+        path: The file (for the message).
+        times_s: Its time column [s].
+        declared_rate_hz: The rate its header declares (None: it declares none) [Hz].
+        rate_name: The header's name for the rate (``DataRate``), for the message.
 
     Raises:
-        DataFileError: If time goes backwards or stalls, or the rates disagree.
+        DataFileError: If the declared rate is no rate, time goes backwards, stalls or jumps
+            (frames missing), or the rates disagree.
     """
+    if declared_rate_hz is not None and not (
+        np.isfinite(declared_rate_hz) and declared_rate_hz > 0
+    ):
+        raise DataFileError(
+            f"{path}: the header's {rate_name} {declared_rate_hz:g} Hz is not a sampling rate",
+            hint=f"give {rate_name} as the frames per second (a positive number)",
+        )
     times = np.asarray(times_s, dtype=float)
     finite = times[np.isfinite(times)]
     if finite.size < 2:
@@ -49,14 +71,23 @@ def check_time_column(path: Path, times_s: FloatArray, declared_rate_hz: float |
             f"{finite[row - 1]:g} s)",
             hint="the rows are out of order or repeated; export the recording again",
         )
+    step = float(np.median(steps))
+    jumps = np.flatnonzero(steps > (1.0 + MAX_STEP_JITTER) * step)
+    if jumps.size:
+        row = int(jumps[0]) + 1
+        raise DataFileError(
+            f"{path}: time jumps from {finite[row - 1]:g} s to {finite[row]:g} s after sample "
+            f"{row} ({jumps.size} such gaps; the step is {step:g} s elsewhere)",
+            hint="frames are missing: export the whole recording, with every frame",
+        )
     if declared_rate_hz is None:
         return
-    measured = 1.0 / float(np.median(steps))
+    measured = 1.0 / step
     if abs(measured - declared_rate_hz) > RATE_TOLERANCE * declared_rate_hz:
         raise DataFileError(
-            f"{path}: the header's rate is {declared_rate_hz:g} Hz but the time column steps "
-            f"at {measured:.4g} Hz",
-            hint="fix the header's rate (or the time column) so that they agree",
+            f"{path}: the header's {rate_name} is {declared_rate_hz:g} Hz but the time column "
+            f"steps at {measured:.4g} Hz",
+            hint=f"fix {rate_name} (or the time column) so that they agree",
         )
 
 
@@ -139,4 +170,35 @@ def check_angle_range(path: Path, names: tuple[str, ...], values: FloatArray) ->
         raise DataFileError(
             f"{path}: angle '{names[worst]}' reaches {peaks[worst]:.4g} rad, past a full turn",
             hint="the angles are likely in degrees: set inDegrees=yes in the header",
+        )
+
+
+def check_marker_speed(
+    path: Path, names: tuple[str, ...], positions_m: FloatArray, rate_hz: float
+) -> None:
+    """No marker leaps between two frames faster than a body moves (corrupted samples do).
+
+    Args:
+        path: The file (for the message).
+        names: The markers' names.
+        positions_m: (frames x markers x 3) positions [m]; NaN where a marker is not seen.
+        rate_hz: The frame rate [Hz].
+
+    Raises:
+        DataFileError: Naming the marker and the frame of the first leap.
+    """
+    positions = np.asarray(positions_m, dtype=float)
+    if positions.shape[0] < 2:
+        return
+    with np.errstate(invalid="ignore"):
+        speeds = np.linalg.norm(np.diff(positions, axis=0), axis=2) * rate_hz
+    fast = np.argwhere(np.nan_to_num(speeds) > MARKER_SPEED_MAX_M_PER_S)
+    if fast.size:
+        frame, marker = (int(v) for v in fast[0])
+        raise DataFileError(
+            f"{path}: marker '{names[marker]}' leaps {speeds[frame, marker] / rate_hz:.3g} m "
+            f"between frames {frame + 1} and {frame + 2} ({speeds[frame, marker]:.3g} m/s; "
+            f"{len(fast)} such leaps), faster than any body moves",
+            hint="the data section is corrupted, or the marker's label swaps: export the "
+            "recording again, or fix the labels",
         )

@@ -44,6 +44,16 @@ def check_new_run_directory(
             directory exobench wrote, or it is the current folder or one above it, or it holds
             one of ``inputs``) or its parent is not a folder.
     """
+    try:
+        _check_new_run_directory(target, overwrite, inputs)
+    except OSError as error:
+        raise RunDirectoryError(
+            f"cannot use {target} as a run directory: {error.strerror or error}",
+            hint="choose a shorter or simpler --out",
+        ) from None
+
+
+def _check_new_run_directory(target: Path, overwrite: bool, inputs: Sequence[Path]) -> None:
     resolved = target.resolve()
     for item in inputs:
         path = Path(item).resolve()
@@ -58,7 +68,9 @@ def check_new_run_directory(
             hint="choose another --out or pass --overwrite",
         )
     if target.exists() and not target.is_dir():
-        raise RunDirectoryError(f"{target} exists and is not a folder")
+        raise RunDirectoryError(
+            f"{target} exists and is not a folder", hint="give --out a folder's path, new or a run"
+        )
     if target.exists():
         here = Path.cwd().resolve()
         if resolved == here or resolved in here.parents:

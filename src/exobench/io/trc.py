@@ -7,11 +7,16 @@ from pathlib import Path
 
 import numpy as np
 
-from exobench.errors import DataFileError
+from exobench.errors import DataFileError, format_choices
 from exobench.io.analog_data import unit_to_si
 from exobench.io.input_file import require_input_file
 from exobench.io.marker_data import MarkerData
-from exobench.io.plausibility import check_finite_or_missing, check_marker_extent, check_time_column
+from exobench.io.plausibility import (
+    check_finite_or_missing,
+    check_marker_extent,
+    check_marker_speed,
+    check_time_column,
+)
 from exobench.io.text_rows import numeric_row
 from exobench.io.warnings import DataFileWarning
 
@@ -56,6 +61,12 @@ def read_trc(path: Path | str) -> MarkerData:
             f"{path}: the header declares {n_markers} markers but names {len(names)}",
             hint="the file is garbled; export it again",
         )
+    repeated = sorted({n for n in names if names.count(n) > 1})
+    if repeated:
+        raise DataFileError(
+            f"{path}: marker {format_choices(repeated)} is named twice in the header",
+            hint="give every marker its own name (rename or drop the copy)",
+        )
     scale, si_unit = unit_to_si(units)
     if si_unit != "m":
         raise DataFileError(
@@ -76,17 +87,26 @@ def read_trc(path: Path | str) -> MarkerData:
     if not rows:
         raise DataFileError(f"{path} holds no frames", hint="the file is truncated")
     table = np.asarray(rows)
-    if len(rows) != declared:
+    if len(rows) > declared:
+        raise DataFileError(
+            f"{path}: the header's NumFrames is {declared} but the file holds {len(rows)} frames",
+            hint="fix NumFrames, or export the recording again",
+        )
+    # Columns: frame number, time, then x, y, z of each marker.
+    check_finite_or_missing(path, table, "the marker table")
+    check_time_column(path, table[:, 1], rate, "DataRate")
+    positions = table[:, 2:].reshape(len(rows), n_markers, 3) * scale
+    check_marker_extent(path, positions, units)
+    check_marker_speed(path, tuple(names), positions, rate)
+    if len(rows) < declared:
+        # Files cut short at a row's end are common (shared test recordings are cut to keep
+        # them small); what they hold is right, so they are read, with a warning (given once
+        # the file is otherwise sound, so that an error comes alone).
         warnings.warn(
             f"{path.name}: header declares {declared} frames, the file holds {len(rows)}",
             DataFileWarning,
             stacklevel=2,
         )
-    # Columns: frame number, time, then x, y, z of each marker.
-    check_finite_or_missing(path, table, "the marker table")
-    check_time_column(path, table[:, 1], rate)
-    positions = table[:, 2:].reshape(len(rows), n_markers, 3) * scale
-    check_marker_extent(path, positions, units)
     first_time = float(table[0, 1]) if np.isfinite(table[0, 1]) else 0.0
     return MarkerData(tuple(names), positions, rate, first_time, declared)
 

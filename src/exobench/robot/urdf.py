@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from exobench.errors import MeshNotFoundError, RobotModelError, URDFNotFoundError
+from exobench.errors import MeshNotFoundError, RobotModelError, URDFNotFoundError, format_choices
 
 
 @dataclass(frozen=True)
@@ -94,7 +94,50 @@ def parse_urdf(path: Path) -> ET.Element:
     if root.tag != "robot":
         raise RobotModelError(f"{path} is not a URDF: its root element is <{root.tag}>")
     _check_numbers(root, path)
+    _check_tree(root, path)
     return root
+
+
+def _check_tree(root: ET.Element, path: Path) -> None:
+    """Links and joints have unique names, and the joints join the links into one tree.
+
+    Checked before Pinocchio reads the file: its parser only says the model is not valid.
+    """
+    for owner in ("link", "joint"):
+        names = [element.get("name", "") for element in root.findall(owner)]
+        repeated = sorted({n for n in names if names.count(n) > 1})
+        if repeated:
+            raise RobotModelError(
+                f"{path}: {owner} {format_choices(repeated)} is defined twice",
+                hint=f"give every {owner} its own name",
+            )
+    links = {element.get("name", "") for element in root.findall("link")}
+    parents: dict[str, str] = {}
+    for joint in root.findall("joint"):
+        name = joint.get("name", "?")
+        child = ""
+        for end in ("parent", "child"):
+            element = joint.find(end)
+            link = element.get("link") if element is not None else None
+            child = str(link)
+            if link not in links:
+                raise RobotModelError(
+                    f"{path}: joint '{name}' has {end} link '{link}', which the file does not "
+                    "define",
+                    hint=f'define <link name="{link}"> or fix the joint\'s <{end} link>',
+                )
+        if child in parents:
+            raise RobotModelError(
+                f"{path}: link '{child}' is the child of joints '{parents[child]}' and '{name}'",
+                hint="a URDF is a tree: every link has at most one parent joint",
+            )
+        parents[child] = name
+    roots = sorted(links - set(parents))
+    if len(roots) != 1:
+        raise RobotModelError(
+            f"{path}: the links form {len(roots)} trees (roots: {format_choices(roots)}), not one",
+            hint="join every link to the robot with a joint",
+        )
 
 
 _NUMBERS = {
@@ -128,6 +171,12 @@ def _check_numbers(root: ET.Element, path: Path) -> None:
                             raise RobotModelError(
                                 f"{path}: {owner} '{name}' has <{tag} {attribute}=\"{text}\">",
                                 hint=f"give {tag} {attribute} as a finite number",
+                            )
+                        if tag == "limit" and attribute in ("effort", "velocity") and value < 0:
+                            raise RobotModelError(
+                                f"{path}: {owner} '{name}' has <limit {attribute}=\"{text}\">, "
+                                "a negative limit",
+                                hint=f"give limit {attribute} as a number ≥ 0",
                             )
 
 

@@ -1,0 +1,1 @@
+"""The corpus of broken inputs (issue 14)."""

@@ -947,6 +947,7 @@ for _command, _name, _klass, _content, _mentions in [
 for _name, _klass, _args, _mention in [
     ("seed-negative", 5, ["--seed", "-1"], "seed"),
     ("seed-text", 6, ["--seed", "abc"], "--seed"),
+    ("seed-past-64-bits", 5, ["--seed", str(2**70)], "seed"),
     ("duration-nan", 5, ["--duration", "nan"], "duration"),
     ("duration-negative", 5, ["--duration", "-1"], "duration"),
     ("load-inf", 5, ["--load-kg-per-wrist", "inf"], "load"),

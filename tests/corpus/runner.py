@@ -11,10 +11,9 @@ import traceback
 from dataclasses import dataclass
 from pathlib import Path
 
+from exobench.cli import main
 from tests.corpus.cases import Case
 from tests.corpus.workspace import Workspace
-
-from exobench.cli import main
 
 CASE_TIME_LIMIT_S = 120
 """A case still running after this long was accepted and is doing real work: a failure."""

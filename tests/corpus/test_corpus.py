@@ -10,6 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+
 from tests.corpus.cases import CASES, Case
 from tests.corpus.runner import run_case
 from tests.corpus.workspace import build_base

@@ -31,7 +31,7 @@ from exobench.experiments.contact_run import (
     probed_run,
 )
 from exobench.experiments.progress import progress_bar
-from exobench.io.config_file import StrictConfig
+from exobench.io.config_file import MAX_SEED, StrictConfig
 from exobench.io.run_directory import run_directory, write_json, write_resolved_config
 from exobench.robot.model import RobotModel
 from exobench.robot.standing_posture import solve_standing_posture
@@ -50,7 +50,7 @@ class ContactSweepConfig(StrictConfig):
     """
 
     count: int = Field(default=50, ge=1, le=10000)
-    seed: int = Field(default=0, ge=0)
+    seed: int = Field(default=0, ge=0, le=MAX_SEED)
     force_min_N: float = Field(default=5.0, gt=0.0)
     force_max_N: float = Field(default=60.0, gt=0.0, le=1000.0)
     cone_deg: float = Field(default=30.0, ge=0.0, lt=90.0)

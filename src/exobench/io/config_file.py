@@ -19,6 +19,9 @@ from exobench.errors import ConfigError
 
 ConfigT = TypeVar("ConfigT", bound="StrictConfig")
 
+MAX_SEED = 2**63 - 1
+"""The largest seed: one that fits 64 bits, so that every tool reading a config keeps it exact."""
+
 
 def _is_number_field(annotation: Any) -> bool:
     """Whether a field takes a number (``float``, ``int``, or one of them or None)."""

@@ -16,7 +16,7 @@ import numpy as np
 import pinocchio as pin
 from pydantic import Field
 
-from exobench.io.config_file import StrictConfig
+from exobench.io.config_file import MAX_SEED, StrictConfig
 from exobench.robot.model import RobotModel
 
 
@@ -31,7 +31,7 @@ class InertialErrorConfig(StrictConfig):
 
     mass_rel: float = Field(default=0.0, ge=0.0, le=0.3)
     com_m: float = Field(default=0.0, ge=0.0, le=0.05)
-    seed: int = Field(default=0, ge=0)
+    seed: int = Field(default=0, ge=0, le=MAX_SEED)
 
     @property
     def enabled(self) -> bool:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pydantic import Field, model_validator
 
-from exobench.io.config_file import StrictConfig
+from exobench.io.config_file import MAX_SEED, StrictConfig
 
 
 class ServoGains(StrictConfig):
@@ -103,7 +103,7 @@ class NoiseConfig(StrictConfig):
         accelerometer_m_s2: Base accelerometer noise [m/s²].
     """
 
-    seed: int = Field(default=0, ge=0)
+    seed: int = Field(default=0, ge=0, le=MAX_SEED)
     encoder_rad: float = Field(default=0.0, ge=0)
     joint_velocity_rad_s: float = Field(default=0.0, ge=0)
     joint_torque_Nm: float = Field(default=0.0, ge=0)

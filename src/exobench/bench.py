@@ -19,10 +19,11 @@ from exobench.devices import PneumaticLumbarConfig
 from exobench.devices.schedule import parse_schedule
 from exobench.evaluation.config import EvaluationConfig
 from exobench.evaluation.evaluate import run_evaluation
+from exobench.evaluation.protocol import run_condition
 from exobench.experiments.hold import run_hold
 from exobench.experiments.hold_config import HoldConfig
 from exobench.experiments.lift_config import LiftRunConfig
-from exobench.experiments.lift_run import run_lift
+from exobench.experiments.lift_run import lift_scenario, run_lift
 from exobench.experiments.stand import StandConfig, run_stand
 from exobench.motion.vector_field import VectorField
 from exobench.robot.model import load_robot_model
@@ -50,6 +51,63 @@ def mujoco_step_us(steps: int = 2000) -> float:
     for _ in range(200):
         mujoco.mj_step(model, data)
     return _median_per_call_us(lambda: mujoco.mj_step(model, data), steps)
+
+
+def mujoco_only_realtime_factor(config: EvaluationConfig | None = None) -> float:
+    """Real-time factor of one evaluation condition's scene stepped by MuJoCo alone.
+
+    The demo's first condition (robot, loads, the device's bodies) from its start state, for
+    both steps' simulated time, in one ``mj_step(..., nstep)`` call: no Python in the loop. The
+    servos' PD law becomes MuJoCo's own (affine-bias actuators with the servos' gains holding
+    the start posture), so the robot stands as in the evaluation; the device's Python forces
+    are absent. This is the ceiling `evaluation_realtime_factor` is measured against.
+    """
+    config = config or EvaluationConfig()
+    condition = config.conditions[0]
+    scenario = lift_scenario(config.run_config(condition))
+    plant = scenario.build_plant()
+    model, data, scene = plant.model, plant.data, plant.scene
+    for joint, actuator in enumerate(scene.actuator_index):
+        model.actuator_gaintype[actuator] = mujoco.mjtGain.mjGAIN_FIXED
+        model.actuator_gainprm[actuator, 0] = scene.kp[joint]
+        model.actuator_biastype[actuator] = mujoco.mjtBias.mjBIAS_AFFINE
+        model.actuator_biasprm[actuator, :3] = (0.0, -scene.kp[joint], -scene.kd[joint])
+    data.ctrl[scene.actuator_index] = data.qpos[scene.qpos_index]
+    steps = round(2.0 * config.duration_s / model.opt.timestep)
+    start = time.perf_counter()
+    mujoco.mj_step(model, data, nstep=steps)
+    wall = time.perf_counter() - start
+    return float(steps * model.opt.timestep / wall)
+
+
+def evaluation_realtime_factor(config: EvaluationConfig | None = None) -> float:
+    """Real-time factor of one evaluation condition: both steps, no rendering, no report.
+
+    Its two steps' simulated time over the wall time of the whole condition: setting up, step 1,
+    every replay of step 2, the subtraction and the tables.
+    """
+    config = (config or EvaluationConfig()).model_copy(update={"render": False})
+    condition = config.conditions[0]
+    with tempfile.TemporaryDirectory(prefix="exobench-bench-") as tmp:
+        start = time.perf_counter()
+        facts = run_condition(config, condition, Path(tmp) / condition.name, False)
+        wall = time.perf_counter() - start
+    return facts.simulated_s / wall
+
+
+def overhead_figures() -> dict[str, float]:
+    """The evaluation's overhead over bare physics, on the demo's first condition.
+
+    `mujoco_only_realtime_factor`, `evaluation_realtime_factor` and their ratio, measured one
+    after the other in this process.
+    """
+    mujoco_only = mujoco_only_realtime_factor()
+    evaluation = evaluation_realtime_factor()
+    return {
+        "mujoco_only_realtime_factor": mujoco_only,
+        "evaluation_realtime_factor": evaluation,
+        "overhead_ratio": mujoco_only / evaluation,
+    }
 
 
 def pinocchio_rnea_us(calls: int = 5000, seed: int = 0) -> float:
@@ -213,5 +271,6 @@ def run_bench() -> dict[str, Any]:
         "vector_field_query_us": vector_field_query_us(),
         **retarget_frames_per_s(),
         **contact_step_us(),
+        **overhead_figures(),
         **demo_timing(),
     }

@@ -24,6 +24,11 @@ from exobench.errors import ConfigError, ExobenchError
 
 EXIT_USAGE = 2
 
+CONDITION_WORKERS_HELP = (
+    "processes for the conditions (default: one per core, at most one per condition; 1: none); "
+    "the tables do not depend on it"
+)
+
 
 def _overlay(data: dict[str, Any], dotted: str, value: Any) -> None:
     """Set ``data[a][b] = value`` for ``dotted = "a.b"``, creating mappings as needed."""
@@ -196,12 +201,20 @@ def _inputs(args: argparse.Namespace) -> list[Path]:
     return [value for name in names if isinstance(value := getattr(args, name, None), Path)]
 
 
+def _check_workers(workers: int | None) -> None:
+    if workers is not None and workers < 1:
+        raise ConfigError(f"--workers {workers}: needs at least 1", hint="give --workers 1")
+
+
 def _evaluate(config: Any, out: Path, args: argparse.Namespace) -> int:
     from exobench.evaluation.evaluate import run_evaluation
     from exobench.io.run_directory import check_new_run_directory
 
+    _check_workers(args.workers)
     check_new_run_directory(out, args.overwrite, _inputs(args))
-    summary = run_evaluation(config, out, overwrite=args.overwrite, show_progress=not args.quiet)
+    summary = run_evaluation(
+        config, out, overwrite=args.overwrite, show_progress=not args.quiet, workers=args.workers
+    )
     for name, condition in summary.conditions.items():
         waist = (condition.metrics.assist or {}).get("waist")
         line = f"{name}: verdict {condition.verdict}"
@@ -241,8 +254,7 @@ def _cmd_validate(args: argparse.Namespace) -> int:
         if not 1 <= args.seeds <= 100:
             raise ConfigError(f"--seeds {args.seeds}: must be 1 to 100", hint="give --seeds 5")
         config = config.model_copy(update={"seeds": args.seeds})
-    if args.workers is not None and args.workers < 1:
-        raise ConfigError(f"--workers {args.workers}: needs at least 1", hint="give --workers 1")
+    _check_workers(args.workers)
     check_new_run_directory(args.out, args.overwrite, _inputs(args))
 
     def say(line: str) -> None:
@@ -629,6 +641,7 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--out", type=Path, default=Path("runs/demo"), help="run directory")
     demo.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
     demo.add_argument("--quiet", action="store_true", help="no progress bars")
+    demo.add_argument("--workers", type=int, help=CONDITION_WORKERS_HELP)
     demo.set_defaults(handler=_cmd_demo)
 
     evaluate = commands.add_parser(
@@ -638,6 +651,7 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--out", type=Path, required=True, help="run directory to create")
     evaluate.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
     evaluate.add_argument("--quiet", action="store_true", help="no progress bars")
+    evaluate.add_argument("--workers", type=int, help=CONDITION_WORKERS_HELP)
     evaluate.set_defaults(handler=_cmd_evaluate)
 
     validate = commands.add_parser(

@@ -72,3 +72,26 @@ def test_same_config_same_bytes_from_a_cold_cache_other_seed_other_noise(tmp_pat
         assert cold[name] == warm[name], name
     assert other["with_device.csv"] != cold["with_device.csv"]
     assert other["assist.csv"] != cold["assist.csv"]
+
+
+@pytest.mark.slow
+def test_conditions_in_parallel_processes_give_the_sequential_tables(tmp_path):
+    # Issue 16: the conditions are independent experiments; two processes give the same bytes.
+    config = EvaluationConfig(
+        duration_s=3.0,
+        conditions=(
+            ConditionConfig(name="4kg", load_kg=4.0),
+            ConditionConfig(name="6kg", load_kg=6.0),
+        ),
+        sim=SimConfig(noise=NoiseConfig(seed=4, joint_torque_Nm=0.5)),
+        render=False,
+    )
+    sequential = run_evaluation(config, tmp_path / "one", show_progress=False, workers=1)
+    parallel = run_evaluation(config, tmp_path / "two", show_progress=False, workers=2)
+    for name in ("4kg", "6kg"):
+        one, two = (tmp_path / run / "conditions" / name for run in ("one", "two"))
+        files = sorted(f.name for f in one.glob("*.csv"))
+        assert files and files == sorted(f.name for f in two.glob("*.csv"))
+        for file in files:
+            assert (one / file).read_bytes() == (two / file).read_bytes(), (name, file)
+        assert sequential.conditions[name].verdict == parallel.conditions[name].verdict

@@ -6,7 +6,7 @@ import pytest
 
 from exobench.sim import snapshot
 from exobench.sim.snapshot import render_snapshot, scene_xml
-from tests.sim.helpers import standing_plant
+from tests.sim.helpers import hold, standing_plant
 
 REQUIRE_GL_ENV = "EXOBENCH_REQUIRE_GL"
 
@@ -37,3 +37,25 @@ def test_without_gl_the_snapshot_is_skipped_with_the_reason(jvrc, tmp_path, monk
     result = render_snapshot(scene_xml(plant.scene.spec), plant.data.qpos, tmp_path / "x.png")
     assert result.path is None and "no-such-backend" in result.reason
     assert not (tmp_path / "x.png").exists()
+
+
+def test_a_render_started_ahead_is_drawn_while_the_caller_works_or_cancelled(jvrc, tmp_path):
+    plant, command = standing_plant(jvrc)
+    xml = scene_xml(plant.scene.spec)
+    qpos = plant.data.qpos.copy()
+    pending = snapshot.start_snapshot(xml, qpos, tmp_path / "a.png", width=160)
+    # The caller goes on (here: stepping the world) while the child process renders.
+    hold(plant, command, 0.2)
+    ahead = pending.result()
+    waited = render_snapshot(xml, qpos, tmp_path / "b.png", width=160)
+    assert (ahead.path is None) == (waited.path is None)
+    if ahead.path is not None:
+        # The same picture as the one waited for.
+        np.testing.assert_array_equal(
+            matplotlib.image.imread(ahead.path), matplotlib.image.imread(waited.path)
+        )
+    cancelled = snapshot.start_snapshot(xml, plant.data.qpos, tmp_path / "c.png", width=160)
+    folder = cancelled._folder.name
+    cancelled.cancel()
+    assert not os.path.exists(folder)
+    assert cancelled._process is None

@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import concurrent.futures
+import multiprocessing
+import os
+import sys
 import time
 from pathlib import Path
 
@@ -73,8 +77,80 @@ def write_performance_indicators(folder: Path, summary: EvaluationSummary) -> No
         (pi / f"{name}_waist_assist_mean_by_phase.yaml").write_text(yaml.safe_dump(document))
 
 
+def condition_workers(config: EvaluationConfig, workers: int | None) -> int:
+    """How many processes run an evaluation's conditions.
+
+    Args:
+        config: The evaluation.
+        workers: Asked for (None: one per core, at most one per condition; 1: this process).
+    """
+    return max(1, min(workers or os.cpu_count() or 1, len(config.conditions)))
+
+
+def run_conditions(
+    config: EvaluationConfig,
+    folder: Path,
+    *,
+    workers: int | None = None,
+    show_progress: bool = True,
+) -> dict[str, ConditionFacts]:
+    """Run every condition's protocol into ``folder/conditions``, in parallel where cores allow.
+
+    The conditions are independent experiments (own loads, own noise streams spawned from the
+    one seed), so running them in separate processes gives the tables of the sequential run,
+    byte for byte. Spawned, not forked: MuJoCo's and the BLAS threads' state is not copied.
+
+    Args:
+        config: The evaluation.
+        folder: The run directory being written.
+        workers: As `condition_workers`.
+        show_progress: Progress bars (sequential) or a line per finished condition (parallel).
+
+    Returns:
+        Each condition's facts, in the config's order.
+    """
+    count = condition_workers(config, workers)
+    if count == 1:
+        return {
+            c.name: run_condition(config, c, folder / "conditions" / c.name, show_progress)
+            for c in config.conditions
+        }
+    start = time.perf_counter()
+    if show_progress:
+        print(
+            f"{len(config.conditions)} conditions in {count} processes",
+            file=sys.stderr,
+            flush=True,
+        )
+    done: dict[str, ConditionFacts] = {}
+    context = multiprocessing.get_context("spawn")
+    with concurrent.futures.ProcessPoolExecutor(count, mp_context=context) as pool:
+        futures = {
+            pool.submit(run_condition, config, c, folder / "conditions" / c.name, False): c.name
+            for c in config.conditions
+        }
+        for future in concurrent.futures.as_completed(futures):
+            name = futures[future]
+            done[name] = future.result()
+            if show_progress:
+                elapsed = time.perf_counter() - start
+                left = elapsed / len(done) * (len(futures) - len(done))
+                print(
+                    f"[{len(done)}/{len(futures)}] {name}: done in {elapsed:.0f} s "
+                    f"(about {left:.0f} s left)",
+                    file=sys.stderr,
+                    flush=True,
+                )
+    return {c.name: done[c.name] for c in config.conditions}
+
+
 def run_evaluation(
-    config: EvaluationConfig, out: Path, *, overwrite: bool = False, show_progress: bool = True
+    config: EvaluationConfig,
+    out: Path,
+    *,
+    overwrite: bool = False,
+    show_progress: bool = True,
+    workers: int | None = None,
 ) -> EvaluationSummary:
     """Run the protocol for every condition and write the run directory and its report.
 
@@ -83,6 +159,8 @@ def run_evaluation(
         out: The run directory to create.
         overwrite: Replace ``out`` if it exists.
         show_progress: Show progress bars.
+        workers: Processes for the conditions (None: one per core, at most one per condition;
+            1: this process). The tables do not depend on it.
 
     Returns:
         The summary (also ``summary.json``).
@@ -90,10 +168,7 @@ def run_evaluation(
     start = time.perf_counter()
     with run_directory(out, overwrite) as partial:
         write_resolved_config(partial / "config.yaml", config)
-        facts = {
-            c.name: run_condition(config, c, partial / "conditions" / c.name, show_progress)
-            for c in config.conditions
-        }
+        facts = run_conditions(config, partial, workers=workers, show_progress=show_progress)
         summary = analyse(partial, config, facts).timed(time.perf_counter() - start)
         write_json(partial / "summary.json", summary.as_json())
         write_performance_indicators(partial, summary)

@@ -27,7 +27,7 @@ from exobench.experiments.lift_run import lift_scenario
 from exobench.experiments.lift_setup import LiftSetup
 from exobench.experiments.path_run import PathRunRecording, run_path_scenario
 from exobench.experiments.path_state_recorder import CONTROLLER_COLUMNS
-from exobench.experiments.posture_strip import render_strip, strip_postures
+from exobench.experiments.posture_strip import start_strip, strip_postures
 from exobench.experiments.scenario import Scenario, ScenarioRun
 from exobench.experiments.sensor_table import sensor_columns
 from exobench.io.timeseries import write_timeseries_csv
@@ -59,11 +59,46 @@ def run_condition(
     # step 1 is (condition, 1), step 2's replays (condition, 2, replay).
     index = [c.name for c in config.conditions].index(condition.name)
     scenario = replace(lift_scenario(run), noise_stream=(index, 1))
-    robot, setup = scenario.robot, scenario.plan
+    setup = scenario.plan
     step1 = _step1(scenario, config, f"{condition.name} step 1/2 (with device)", show_progress)
+    # The strip's postures are step 1's: it renders in its own process while step 2 runs.
+    strip = (
+        start_strip(
+            step1.run.plant,
+            strip_postures(step1.postures, setup.lift_end_x, setup.path),
+            folder / "strip.png",
+        )
+        if config.render
+        else None
+    )
+    try:
+        facts = _steps_2_and_3(config, condition, folder, scenario, step1, index, show_progress)
+    except BaseException:
+        if strip is not None:
+            strip.cancel()
+        raise
+    if strip is not None:
+        shot = strip.result()
+        facts = replace(
+            facts, rendered=StripOutcome(shot.path.name if shot.path else None, shot.reason or None)
+        )
+    return facts
+
+
+def _steps_2_and_3(
+    config: EvaluationConfig,
+    condition: ConditionConfig,
+    folder: Path,
+    scenario: Scenario[LiftSetup],
+    step1: PathRunRecording,
+    index: int,
+    show_progress: bool,
+) -> ConditionFacts:
+    """Step 2 (the replay without the device), step 3 (the subtraction), the tables, the facts."""
+    run = config.run_config(condition)
+    robot, setup = scenario.robot, scenario.plan
     with_device = step1.run.series
     columns = sensor_columns(robot)
-
     # Step 2: the same world without the device, the servos replaying step 1's encoders until
     # they reach them (`replay_measured_angles`).
     replayed = replay_measured_angles(
@@ -109,11 +144,6 @@ def run_condition(
             else None
         ),
     )
-    if config.render:
-        chosen = strip_postures(step1.postures, setup.lift_end_x, setup.path)
-        shot = render_strip(step1.run.plant, chosen, folder / "strip.png")
-        strip = StripOutcome(shot.path.name if shot.path else None, shot.reason or None)
-        facts = replace(facts, rendered=strip)
     return facts
 
 

@@ -25,7 +25,7 @@ from typing import Any
 from pydantic import Field, model_validator
 
 from exobench.evaluation.config import EvaluationConfig
-from exobench.io.config_file import StrictConfig, require_unique
+from exobench.io.config_file import MAX_SEED, StrictConfig, require_unique
 from exobench.robot.inertial_error import InertialErrorConfig
 from exobench.sim.config import NoiseConfig, TorqueSensingConfig
 
@@ -147,7 +147,7 @@ class ValidationConfig(StrictConfig):
     evaluation: EvaluationConfig = Field(default_factory=EvaluationConfig)
     cases: tuple[SensingCase, ...] = Field(default_factory=default_cases, min_length=1)
     seeds: int = Field(default=5, ge=1, le=100)
-    first_seed: int = Field(default=1, ge=0)
+    first_seed: int = Field(default=1, ge=0, le=MAX_SEED)
 
     @model_validator(mode="after")
     def _unique_names(self) -> ValidationConfig:
@@ -169,7 +169,10 @@ def _run_one(config: EvaluationConfig, folder: Path) -> dict[str, Any]:
     """One evaluation of the matrix (in a worker process): its summary as JSON."""
     from exobench.evaluation.evaluate import run_evaluation
 
-    summary: dict[str, Any] = run_evaluation(config, folder, show_progress=False).as_json()
+    # The matrix's runs share the cores already: each runs its conditions in its own process.
+    summary: dict[str, Any] = run_evaluation(
+        config, folder, show_progress=False, workers=1
+    ).as_json()
     return summary
 
 

@@ -9,12 +9,12 @@ import numpy as np
 from exobench.experiments.posture_recorder import RecordedPosture
 from exobench.motion.path import JointPath
 from exobench.sim.plant import MujocoPlant
-from exobench.sim.snapshot import SnapshotResult, render_snapshot, scene_xml
+from exobench.sim.snapshot import PendingSnapshot, SnapshotResult, scene_xml, start_snapshot
 
 
-def render_strip(plant: MujocoPlant, chosen: list[RecordedPosture], path: Path) -> SnapshotResult:
-    """Render postures side by side, seen from the robot's right."""
-    return render_snapshot(
+def start_strip(plant: MujocoPlant, chosen: list[RecordedPosture], path: Path) -> PendingSnapshot:
+    """Start rendering postures side by side, seen from the robot's right; return at once."""
+    return start_snapshot(
         scene_xml(plant.scene.spec),
         np.array([p.qpos for p in chosen]),
         path,
@@ -25,6 +25,11 @@ def render_strip(plant: MujocoPlant, chosen: list[RecordedPosture], path: Path) 
         distance_m=2.6,
         lookat_m=(0.0, 0.0, 0.65),
     )
+
+
+def render_strip(plant: MujocoPlant, chosen: list[RecordedPosture], path: Path) -> SnapshotResult:
+    """Render postures side by side, seen from the robot's right, and wait for the picture."""
+    return start_strip(plant, chosen, path).result()
 
 
 def strip_postures(

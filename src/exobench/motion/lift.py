@@ -196,10 +196,15 @@ def lift_trajectory(robot: RobotModel, config: LiftMotionConfig | None = None) -
     if not (path.is_file() and phases_path.is_file()):
         trajectory = solve_lift(robot, config)
         path.parent.mkdir(parents=True, exist_ok=True)
+        # Both files written then renamed: processes solving the same lift at once (parallel
+        # conditions, validation workers) never read a half-written one.
         fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".csv.tmp")
         os.close(fd)
         trajectory.save(Path(tmp))
-        phases_path.write_text(json.dumps(trajectory.phases))
+        fd, tmp_phases = tempfile.mkstemp(dir=path.parent, suffix=".json.tmp")
+        with os.fdopen(fd, "w", encoding="utf-8") as handle:
+            handle.write(json.dumps(trajectory.phases))
+        os.replace(tmp_phases, phases_path)
         os.replace(tmp, path)
     # Always the trajectory as read back from the file: the file's decimals are what every
     # later run gets, so the run that solved the lift gives the same numbers as those after it.

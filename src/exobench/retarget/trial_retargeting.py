@@ -188,7 +188,11 @@ def retargeted_trial(
         fd, tmp = tempfile.mkstemp(dir=folder, suffix=".csv.tmp")
         os.close(fd)
         done.result.trajectory.save(Path(tmp))
-        write_json(summary_path, summary)
+        fd, tmp_summary = tempfile.mkstemp(dir=folder, suffix=".json.tmp")
+        os.close(fd)
+        write_json(Path(tmp_summary), summary)
+        # Renamed into place, summary first: a process that finds the trajectory finds both.
+        os.replace(tmp_summary, summary_path)
         os.replace(tmp, path)
     verdict = json.loads(summary_path.read_text())["verdict"]
     if verdict != "ok":

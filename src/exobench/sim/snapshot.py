@@ -12,6 +12,7 @@ import sys
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -35,7 +36,83 @@ class SnapshotResult:
     reason: str = ""
 
 
-def render_snapshot(
+class PendingSnapshot:
+    """A snapshot being rendered in a child process while the caller goes on.
+
+    Started by `start_snapshot`; `result` waits for it (and tries the next GL backend where
+    one fails). The scene and configurations live in a temporary folder until then.
+    """
+
+    def __init__(
+        self, model_xml: str, qpos: NDArray[np.float64], path: Path, arguments: list[str]
+    ) -> None:
+        self._folder = tempfile.TemporaryDirectory(prefix="exobench-snapshot-")
+        xml_path = Path(self._folder.name) / "scene.xml"
+        xml_path.write_text(model_xml, encoding="utf-8")
+        qpos_path = Path(self._folder.name) / "qpos.npy"
+        np.save(qpos_path, np.asarray(qpos, dtype=float))
+        self.path = path
+        self._command = [
+            sys.executable,
+            "-m",
+            "exobench.sim.snapshot_worker",
+            str(xml_path),
+            str(qpos_path),
+            str(path),
+            *arguments,
+        ]
+        self._backends = list(GL_BACKENDS)
+        self._reasons: list[str] = []
+        self._process: subprocess.Popen[str] | None = None
+        self._start_next()
+
+    def _start_next(self) -> None:
+        backend = self._backends.pop(0)
+        env = dict(os.environ, MUJOCO_GL=backend, PYOPENGL_PLATFORM=backend)
+        self._backend = backend
+        self._process = subprocess.Popen(
+            self._command,
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+
+    def cancel(self) -> None:
+        """Stop the render (the caller failed before it needed the picture)."""
+        self._backends.clear()
+        if self._process is not None:
+            self._process.kill()
+            self._process.communicate()
+            self._process = None
+        self._folder.cleanup()
+
+    def result(self, timeout_s: float = 120.0) -> SnapshotResult:
+        """Wait for the picture (each backend gets ``timeout_s``); where it went, or why not."""
+        try:
+            while self._process is not None:
+                process = self._process
+                try:
+                    _, stderr = process.communicate(timeout=timeout_s)
+                except subprocess.TimeoutExpired:
+                    process.kill()
+                    process.communicate()
+                    self._reasons.append(f"{self._backend}: timed out")
+                else:
+                    if process.returncode == 0 and self.path.is_file():
+                        self._process = None
+                        return SnapshotResult(path=self.path, backend=self._backend)
+                    last = (stderr.strip().splitlines() or ["failed"])[-1]
+                    self._reasons.append(f"{self._backend}: {last}")
+                self._process = None
+                if self._backends:
+                    self._start_next()
+            return SnapshotResult(path=None, backend=None, reason="; ".join(self._reasons))
+        finally:
+            self.cancel()
+
+
+def start_snapshot(
     model_xml: str,
     qpos: NDArray[np.float64],
     path: Path,
@@ -46,9 +123,8 @@ def render_snapshot(
     elevation_deg: float = -15.0,
     distance_m: float = 2.8,
     lookat_m: tuple[float, float, float] = (0.0, 0.0, 0.75),
-    timeout_s: float = 120.0,
-) -> SnapshotResult:
-    """Render the scene in configuration ``qpos`` to a PNG file.
+) -> PendingSnapshot:
+    """Start rendering the scene in configuration ``qpos`` to a PNG file; return at once.
 
     Args:
         model_xml: The scene as MJCF (``MjSpec.to_xml()``).
@@ -61,43 +137,36 @@ def render_snapshot(
         elevation_deg: Camera elevation [deg].
         distance_m: Camera distance from ``lookat_m`` [m].
         lookat_m: Point the camera looks at [m].
+
+    Returns:
+        The render under way; its `PendingSnapshot.result` waits for it.
+    """
+    camera = [azimuth_deg, elevation_deg, distance_m, *lookat_m]
+    arguments = [str(width), str(height), *(str(c) for c in camera)]
+    return PendingSnapshot(model_xml, qpos, path, arguments)
+
+
+def render_snapshot(
+    model_xml: str,
+    qpos: NDArray[np.float64],
+    path: Path,
+    *,
+    timeout_s: float = 120.0,
+    **view: Any,
+) -> SnapshotResult:
+    """Render the scene in configuration ``qpos`` to a PNG file and wait for it.
+
+    Args:
+        model_xml: The scene as MJCF (``MjSpec.to_xml()``).
+        qpos: As `start_snapshot`.
+        path: The PNG to write.
         timeout_s: Time allowed per backend [s].
+        **view: The image size and camera, as `start_snapshot`.
 
     Returns:
         Where the picture went and which backend drew it, or why it was skipped.
     """
-    reasons = []
-    with tempfile.TemporaryDirectory(prefix="exobench-snapshot-") as tmp:
-        xml_path = Path(tmp) / "scene.xml"
-        xml_path.write_text(model_xml, encoding="utf-8")
-        qpos_path = Path(tmp) / "qpos.npy"
-        np.save(qpos_path, np.asarray(qpos, dtype=float))
-        camera = [azimuth_deg, elevation_deg, distance_m, *lookat_m]
-        for backend in GL_BACKENDS:
-            env = dict(os.environ, MUJOCO_GL=backend, PYOPENGL_PLATFORM=backend)
-            command = [
-                sys.executable,
-                "-m",
-                "exobench.sim.snapshot_worker",
-                str(xml_path),
-                str(qpos_path),
-                str(path),
-                str(width),
-                str(height),
-                *(str(c) for c in camera),
-            ]
-            try:
-                done = subprocess.run(
-                    command, env=env, capture_output=True, text=True, timeout=timeout_s
-                )
-            except subprocess.TimeoutExpired:
-                reasons.append(f"{backend}: timed out")
-                continue
-            if done.returncode == 0 and path.is_file():
-                return SnapshotResult(path=path, backend=backend)
-            last = (done.stderr.strip().splitlines() or ["failed"])[-1]
-            reasons.append(f"{backend}: {last}")
-    return SnapshotResult(path=None, backend=None, reason="; ".join(reasons))
+    return start_snapshot(model_xml, qpos, path, **view).result(timeout_s)
 
 
 def scene_xml(spec: mujoco.MjSpec) -> str:

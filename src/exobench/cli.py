@@ -7,7 +7,6 @@ code 2; run directories are written atomically, so a failed command leaves no pa
 from __future__ import annotations
 
 import argparse
-import copy
 import json
 import os
 import signal
@@ -68,13 +67,12 @@ def _cmd_robot_info(args: argparse.Namespace) -> int:
 def _file_data(model: type[Any], path: Path) -> dict[str, Any]:
     """A config file's mapping, validated on its own before options are laid over it.
 
-    A value the file gets wrong is named even where an option replaces it.
+    A value the file gets wrong is named even where an option replaces it; its relative paths
+    are from its folder (an option's, from the current folder).
     """
-    from exobench.io.config_file import load_yaml_mapping, validate_config
+    from exobench.io.config_file import config_file_data
 
-    data = load_yaml_mapping(path)
-    validate_config(model, copy.deepcopy(data), str(path))
-    return data
+    return config_file_data(model, path)
 
 
 def _cmd_sim_stand(args: argparse.Namespace) -> int:

@@ -1274,3 +1274,163 @@ def _(ws: Workspace) -> Args:
 @case("out-on-a-pseudo-filesystem", 1, "cannot create")
 def _(ws: Workspace) -> Args:
     return [*stand(ws)[:-3], "--out", "/proc/exobench-run"]
+
+
+@case("trc-with-a-byte-order-mark", 7, "run directory", expect="accepted")
+def _(ws: Workspace) -> Args:
+    # Windows tools write a UTF-8 byte order mark first: valid after all.
+    ws.write("trc", b"\xef\xbb\xbf" + ws.path("trc").read_bytes())
+    return analyze(ws)
+
+
+@case("emg-with-a-byte-order-mark", 7, "run directory", expect="accepted")
+def _(ws: Workspace) -> Args:
+    ws.write("emg", b"\xef\xbb\xbf" + ws.path("emg").read_bytes())
+    return analyze(ws)
+
+
+@case("trc-with-windows-line-ends", 7, "run directory", expect="accepted")
+def _(ws: Workspace) -> Args:
+    ws.write("trc", ws.path("trc").read_bytes().replace(b"\n", b"\r\n"))
+    return analyze(ws)
+
+
+@case("emg-semicolon-separated", 7, "stoop_5kg_device_emg.csv", "semicolons")
+def _(ws: Workspace) -> Args:
+    ws.edit("emg", lambda t: t.replace(",", ";"))
+    return analyze(ws)
+
+
+@case("emg-with-an-index-column", 7, "stoop_5kg_device_emg.csv", "no name")
+def _(ws: Workspace) -> Args:
+    lines = ws.text("emg").splitlines()
+    ws.write("emg", "\n".join([f",{lines[0]}"] + [f"{i},{r}" for i, r in enumerate(lines[1:])]))
+    return analyze(ws)
+
+
+@case("session-trial-name-escapes-the-run", 1, "trials.0.name")
+def _(ws: Workspace) -> Args:
+    # Trial names name output files: one with a path in it would write outside the run.
+    ws.session(lambda c: c["trials"][0].__setitem__("name", "../../escaped"))
+    return analyze(ws)
+
+
+@case("session-two-trials-one-recording", 5, "emg files must be unique")
+def _(ws: Workspace) -> Args:
+    ws.session(lambda c: c["trials"][1].__setitem__("emg", c["trials"][0]["emg"]))
+    return analyze(ws)
+
+
+@case("mot-radians-marked-degrees", 2, "truth_kinematics.mot", "radians")
+def _(ws: Workspace) -> Args:
+    _session_on_kinematics(ws)
+    ws.scale_columns("mot", 3.141592653589793 / 180.0, 4)
+    return analyze(ws)
+
+
+@case("trc-lower-body-markers-only", 7, "stoop_5kg_device_markers.trc", "C7")
+def _(ws: Workspace) -> Args:
+    # A gait lab's lower-body set: the trunk's markers the lumbar moment needs are absent.
+    from exobench.io.trc import read_trc, write_trc
+
+    markers = read_trc(ws.path("trc"))
+    legs = [
+        n
+        for n in markers.names
+        if n[1:] in ("ASI", "PSI", "THI", "KNE", "TIB", "ANK", "HEE", "TOE")
+    ]
+    write_trc(ws.path("trc"), markers.select(legs))
+    return analyze(ws)
+
+
+@case("c3d-every-marker-invalid", 7, "stoop.c3d", "no marker is seen")
+def _(ws: Workspace) -> Args:
+    # Every sample flagged invalid (residual -1): a recording of nothing.
+    import numpy as np
+
+    from exobench.io.c3d import write_c3d
+    from exobench.io.trc import read_trc
+
+    markers = read_trc(ws.path("trc"))
+    write_c3d(ws.path("c3d"), markers.with_positions(np.full_like(markers.positions_m, np.nan)))
+    _session_on_c3d(ws)
+    return analyze(ws)
+
+
+def _bow(ws: Workspace) -> Args:
+    """`exobench evaluate` of a recorded motion (the workspace's bow, `bow.csv`)."""
+    return ["evaluate", ws.path("evaluate_bow.yaml"), "--out", ws.out, "--quiet"]
+
+
+for _name, _klass, _breaks, _mentions in [
+    ("missing", 6, lambda ws: ws.path("bow.csv").unlink(), ("bow.csv", "does not exist")),
+    ("empty", 4, lambda ws: ws.write("bow.csv", ""), ("bow.csv",)),
+    ("garbage", 4, lambda ws: ws.write("bow.csv", random.Random(2).randbytes(3000)), ("bow.csv",)),
+    ("nan-angle", 4, lambda ws: ws.set_cell("bow.csv", 20, 5, "nan"), ("bow.csv", "finite")),
+    ("inf-angle", 4, lambda ws: ws.set_cell("bow.csv", 20, 5, "inf"), ("bow.csv", "finite")),
+    ("text-cell", 4, lambda ws: ws.set_cell("bow.csv", 20, 5, "n/a"), ("bow.csv",)),
+    (
+        "short-row",
+        4,
+        lambda ws: ws.edit_rows("bow.csv", lambda r: [*r[:9], r[9][:20], *r[10:]]),
+        ("bow.csv",),
+    ),
+    (
+        "time-reversed",
+        2,
+        lambda ws: ws.edit_rows("bow.csv", lambda r: r[::-1]),
+        ("bow.csv", "increase"),
+    ),
+    (
+        "unknown-joint",
+        7,
+        lambda ws: ws.replace("bow.csv", "jointAngles_WAIST_P_rad", "jointAngles_TAIL_rad"),
+        ("TAIL",),
+    ),
+    (
+        "in-degrees",
+        2,
+        lambda ws: ws.scale_columns("bow.csv", 57.29577951308232, 1),
+        ("bow.csv", "limit"),
+    ),
+    ("one-sample", 2, lambda ws: ws.edit_rows("bow.csv", lambda r: r[:1]), ("bow.csv",)),
+    (
+        "is-a-folder",
+        6,
+        lambda ws: (ws.path("bow.csv").unlink(), ws.path("bow.csv").mkdir()),
+        ("folder",),
+    ),
+]:
+
+    def _motion(ws: Workspace, b: Callable[[Workspace], object] = _breaks) -> Args:
+        b(ws)
+        return _bow(ws)
+
+    CASES.append(Case(f"motion-trajectory-{_name}", _klass, _motion, _mentions))
+
+
+@case("motion-own-share-missing", 6, "share.csv")
+def _(ws: Workspace) -> Args:
+    ws.edit(
+        "evaluate_bow.yaml",
+        lambda t: t.replace("{trajectory: bow.csv}", "{trajectory: bow.csv, own_share: share.csv}"),
+    )
+    return _bow(ws)
+
+
+@case("urdf-mesh-garbled", 4, "R_HIP_R_S.dae", "cannot read mesh")
+def _(ws: Workspace) -> Args:
+    # A mesh file that is not a mesh (a copy cut short, a download error page).
+    ws.write("R_HIP_R_S.dae", "<html><body>404 Not Found</body></html>\n")
+    old = ws.text("urdf").split('filename="', 1)[1].split('"', 1)[0]
+    assert old.endswith("R_HIP_R_S.dae")
+    ws.replace("urdf", old, str(ws.path("R_HIP_R_S.dae")), count=2)
+    return stand(ws, "--urdf", ws.path("urdf"))
+
+
+@case("trc-in-centimetres", 7, "run directory", expect="accepted")
+def _(ws: Workspace) -> Args:
+    # Centimetres, said so in the header: valid after all.
+    ws.scale_columns("trc", 0.1, 2)
+    _trc_header(ws, "Units", "cm")
+    return analyze(ws)

@@ -53,12 +53,33 @@ def build_base(folder: Path) -> Path:
         "duration_s: 18\ndevice: {type: pneumatic-lumbar}\n"
         "conditions:\n  - {name: 4kg, load_kg: 4}\n"
     )
+    _write_bow(folder / "bow.csv")
+    (folder / "evaluate_bow.yaml").write_text(
+        "duration_s: 4\nrender: false\nmotion: {trajectory: bow.csv}\n"
+        "conditions:\n  - {name: 4kg, load_kg: 4}\n"
+    )
     examples = Path(__file__).parents[2] / "examples"
     shutil.copy(examples / "contact_left_elbow.yaml", folder / "contact.yaml")
     shutil.copy(examples / "lift_vector_field.yaml", folder / "run.yaml")
     shutil.copy(examples / "validate_ci.yaml", folder / "validate.yaml")
     shutil.copy(examples / "marker_maps" / "kineticstoolkit_walk.yaml", folder / "map.yaml")
     return folder
+
+
+def _write_bow(path: Path) -> None:
+    """A recorded motion for the robot: from standing, bow 0.9 rad at the waist and back."""
+    import numpy as np
+
+    from exobench.motion.trajectory import JointTrajectory
+    from exobench.robot.model import load_robot_model
+    from exobench.robot.standing_posture import solve_standing_posture
+
+    robot = load_robot_model()
+    standing = solve_standing_posture(robot).joint_positions
+    times = np.linspace(0.0, 4.0, 81)
+    positions = np.repeat(standing[None], times.size, axis=0)
+    positions[:, robot.joint_index("WAIST_P")] += 0.9 * np.sin(np.pi * times / 4.0) ** 2
+    JointTrajectory(times, robot.joint_names, positions).save(path)
 
 
 @dataclass(frozen=True)

@@ -1,5 +1,7 @@
 """The strict config base: no yes/no for a number, and one line per bad key."""
 
+from pathlib import Path
+
 import pytest
 from pydantic import Field
 
@@ -39,3 +41,21 @@ def test_naming_file_puts_the_file_in_front_once(tmp_path):
         raise ExobenchError("channel 'x' is missing")
     with pytest.raises(ExobenchError, match=r"^trial_emg.csv holds no rows$"), naming_file(path):
         raise ExobenchError("trial_emg.csv holds no rows")
+
+
+class _Files(StrictConfig):
+    table: Path
+    other: Path | None = None
+    nested: tuple[_Item, ...] = ()
+
+
+def test_relative_paths_in_a_config_file_are_from_its_folder(tmp_path, monkeypatch):
+    from exobench.io.config_file import load_config
+
+    folder = tmp_path / "configs"
+    folder.mkdir()
+    (folder / "c.yaml").write_text(f"table: data/t.csv\nother: {tmp_path / 'abs.csv'}\n")
+    monkeypatch.chdir(tmp_path)
+    config = load_config(_Files, folder / "c.yaml")
+    assert config.table == folder / "data" / "t.csv"
+    assert config.other == tmp_path / "abs.csv"

@@ -26,6 +26,7 @@ from exobench.motion.reference import (
     pendulum_reference,
 )
 from exobench.motion.trajectory import JointTrajectory
+from exobench.motion.trajectory_limits import check_trajectory_fits
 from exobench.motion.vector_field import VectorField
 from exobench.retarget.trial_retargeting import RetargetedTrialConfig
 from exobench.robot.model import RobotModel
@@ -55,6 +56,7 @@ class LiftSetup:
         own_share: NDArray[np.float64] | None = None
         if isinstance(motion, RecordedMotionConfig):
             recorded = JointTrajectory.load(motion.trajectory)
+            check_trajectory_fits(robot, recorded, motion.trajectory)
             trajectory, frames = lift_hold_lower_frames(robot, recorded, motion)
             start = recorded_start(robot, trajectory)
             if motion.own_share is not None:

@@ -66,12 +66,14 @@ def _filled_markers(
             f"trial {trial.name!r} has neither markers nor kinematics",
             hint="give the trial a markers file (TRC/C3D) or a kinematics .mot",
         )
-    markers = read_markers(root / trial.markers)
-    check_markers_move(root / trial.markers, markers)
-    check_upright(root / trial.markers, markers)
-    filled = fill_marker_gaps(
-        markers if names is None else markers.select(names), session.marker_gap_max_s
-    )
+    path = root / trial.markers
+    markers = read_markers(path)
+    check_markers_move(path, markers)
+    check_upright(path, markers)
+    with naming_file(path):
+        filled = fill_marker_gaps(
+            markers if names is None else markers.select(names), session.marker_gap_max_s
+        )
     return filled.markers, len(filled.filled), len(filled.unfilled)
 
 

@@ -56,7 +56,10 @@ class EmgSessionConfig(StrictConfig):
 class TrialConfig(StrictConfig):
     """One recorded lift."""
 
-    name: str
+    name: str = Field(
+        pattern=r"^[A-Za-z0-9][A-Za-z0-9 _.+-]{0,79}$",
+        description="the trial's name (letters, digits, space, _ . + -): it names output files",
+    )
     load_kg: float = Field(ge=0, le=100, description="mass of the load in the hands [kg]")
     device: bool = Field(description="whether the device was worn and on")
     markers: str | None = Field(None, description="TRC or C3D file of the markers")
@@ -124,8 +127,12 @@ class HumanSessionConfig(StrictConfig):
 
     @model_validator(mode="after")
     def _unique_trials(self) -> HumanSessionConfig:
-        # Two trials of one name would write one result over the other.
+        # Two trials of one name would write one result over the other; two trials of one
+        # recording would count one lift twice.
         require_unique([t.name for t in self.trials], "trial names")
+        for kind in ("markers", "kinematics", "emg", "force_plates"):
+            files = [getattr(t, kind) for t in self.trials if getattr(t, kind) is not None]
+            require_unique(files, f"the trials' {kind} files")
         return self
 
 

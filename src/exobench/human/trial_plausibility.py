@@ -42,6 +42,12 @@ def check_markers_move(path: Path, markers: MarkerData) -> None:
         DataFileError: Naming the file and the largest range of motion.
     """
     positions = markers.positions_m
+    if not np.isfinite(positions).any():
+        raise DataFileError(
+            f"{path}: no marker is seen in any of its {markers.n_frames} frames (every sample "
+            "missing or flagged invalid)",
+            hint="export the recording again with its labelled markers",
+        )
     if positions.shape[0] < 2:
         return
     with warnings.catch_warnings():

@@ -8,6 +8,7 @@ keys given twice (YAML takes the last silently), and files that are not UTF-8.
 
 from __future__ import annotations
 
+import copy
 from pathlib import Path
 from types import UnionType
 from typing import Any, TypeVar, Union, get_args, get_origin
@@ -174,8 +175,42 @@ def load_yaml_mapping(path: Path) -> dict[str, Any]:
     return data
 
 
+def _relative_paths(value: Any, keys: tuple[str | int, ...] = ()) -> list[tuple[Any, ...]]:
+    """Where a validated config holds relative paths: the keys leading to each."""
+    found: list[tuple[Any, ...]] = []
+    if isinstance(value, Path):
+        if not value.is_absolute():
+            found.append(keys)
+    elif isinstance(value, BaseModel):
+        for name in type(value).model_fields:
+            found += _relative_paths(getattr(value, name), (*keys, name))
+    elif isinstance(value, tuple | list):
+        for index, item in enumerate(value):
+            found += _relative_paths(item, (*keys, index))
+    return found
+
+
+def config_file_data(model: type[ConfigT], path: Path) -> dict[str, Any]:
+    """A config file's mapping, validated, its relative paths made relative to the file's folder.
+
+    A config names its files (a URDF, a trajectory) as its author sees them: beside the config,
+    wherever the command is run from.
+
+    Raises:
+        ConfigError: If the file cannot be read or its content is not a valid config.
+    """
+    data = load_yaml_mapping(path)
+    validated = validate_config(model, copy.deepcopy(data), str(path))
+    for keys in _relative_paths(validated):
+        node: Any = data
+        for key in keys[:-1]:
+            node = node[key]
+        node[keys[-1]] = str(path.parent / node[keys[-1]])
+    return data
+
+
 def load_config(model: type[ConfigT], path: Path) -> ConfigT:
-    """Load and validate a YAML config file.
+    """Load and validate a YAML config file (relative paths: from the file's folder).
 
     Args:
         model: The config class.
@@ -184,4 +219,4 @@ def load_config(model: type[ConfigT], path: Path) -> ConfigT:
     Returns:
         The validated config.
     """
-    return validate_config(model, load_yaml_mapping(path), str(path))
+    return validate_config(model, config_file_data(model, path), str(path))

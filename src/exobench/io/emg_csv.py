@@ -35,10 +35,22 @@ def read_emg_csv(path: Path | str, time_column: str = "time") -> AnalogData:
     """
     path = Path(path)
     require_input_file(path, "EMG file")
-    lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
+    lines = path.read_text(encoding="utf-8-sig", errors="replace").splitlines()
     if len(lines) < 3:
         raise DataFileError(f"{path} holds fewer than two samples", hint="the file is truncated")
     header = [cell.strip() for cell in lines[0].split(",")]
+    if len(header) == 1 and (";" in lines[0] or "\t" in lines[0]):
+        separator = "semicolons" if ";" in lines[0] else "tabs"
+        raise DataFileError(
+            f"{path}: the columns are separated by {separator}, not commas",
+            hint="save the EMG as comma-separated values (a point for the decimals)",
+        )
+    unnamed = [i + 1 for i, cell in enumerate(header) if not cell]
+    if unnamed:
+        raise DataFileError(
+            f"{path}: column {unnamed[0]} of the header has no name (an index column?)",
+            hint="name every column (time, then the channels), or drop the unnamed one",
+        )
     lowered = [cell.lower() for cell in header]
     if time_column.lower() not in lowered:
         raise DataFileError(

@@ -11,7 +11,12 @@ from numpy.typing import NDArray
 
 from exobench.errors import ChannelNotFoundError, DataFileError, format_choices
 from exobench.io.input_file import require_input_file
-from exobench.io.plausibility import check_angle_range, check_finite_or_missing, check_time_column
+from exobench.io.plausibility import (
+    ANGLE_LIMIT_RAD,
+    check_angle_range,
+    check_finite_or_missing,
+    check_time_column,
+)
 from exobench.io.text_rows import numeric_row
 from exobench.io.warnings import DataFileWarning
 
@@ -85,7 +90,7 @@ def read_opensim_table(path: Path | str) -> OpenSimTable:
     """
     path = Path(path)
     require_input_file(path, "OpenSim table")
-    lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
+    lines = path.read_text(encoding="utf-8-sig", errors="replace").splitlines()
     try:
         end = next(
             i for i, line in enumerate(lines) if line.strip().lower().startswith("endheader")
@@ -177,6 +182,16 @@ def read_motion(path: Path | str) -> OpenSimTable:
     check_angle_range(
         Path(path), tuple(table.columns[i] for i in angular), table.values[:, angular]
     )
+    if (table.header.get("inDegrees") or "no").lower() == "yes" and angular:
+        # Radians read as degrees: every value within a full turn in radians (2π, that is
+        # 6.3°) is no body's motion in degrees.
+        peak_deg = float(np.degrees(np.max(np.abs(table.values[:, angular]))))
+        if 0.0 < peak_deg < ANGLE_LIMIT_RAD:
+            raise DataFileError(
+                f"{path}: inDegrees=yes, but no angle passes {peak_deg:.3g}°: the values are "
+                "likely radians",
+                hint="set inDegrees=no in the header (or convert the angles to degrees)",
+            )
     return table
 
 

@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from exobench.errors import DataFileError
+from exobench.io.analog_data import unit_to_si
 
 FloatArray = NDArray[np.float64]
 
@@ -32,6 +33,9 @@ MAX_STEP_JITTER = 0.5
 
 MARKER_SPEED_MAX_M_PER_S = 40.0
 """No marker on a body moves faster (a pitcher's hand reaches about 25 m/s) [m/s]."""
+
+LENGTH_UNITS = (("millimetres", 1e-3), ("centimetres", 1e-2), ("metres", 1.0))
+"""The units marker files come in, and their size in metres."""
 
 ANGLE_LIMIT_RAD = 2.0 * np.pi
 """No body coordinate in radians goes past a full turn; past it, the values are degrees."""
@@ -128,17 +132,21 @@ def check_marker_extent(path: Path, positions_m: FloatArray, units: str) -> None
     values = np.asarray(spreads)
     spread = float(np.median(values))
     low, high = BODY_EXTENT_M
-    if spread > high:
-        raise DataFileError(
-            f"{path}: read in '{units}', the markers spread over {spread:.3g} m, no body's size "
-            f"({low:g}–{high:g} m)",
-            hint=f"the data are likely in millimetres ({spread / 1000:.2f} m): fix the Units",
+    if not low <= spread <= high:
+        # The spread in the file's own numbers, and the length unit that makes it a body.
+        raw = spread / unit_to_si(units)[0]
+        likely = [
+            (name, raw * factor) for name, factor in LENGTH_UNITS if low <= raw * factor <= high
+        ]
+        hint = (
+            f"the data are likely in {likely[0][0]} ({likely[0][1]:.2f} m): fix the Units"
+            if likely
+            else "no length unit makes them a body: the data are not marker positions"
         )
-    if spread < low:
         raise DataFileError(
             f"{path}: read in '{units}', the markers spread over {spread:.3g} m, no body's size "
             f"({low:g}–{high:g} m)",
-            hint=f"the data are likely in metres ({spread * 1000:.2f} m): fix the Units",
+            hint=hint,
         )
     least, most = FRAME_EXTENT_M
     wrong = np.flatnonzero((values < least) | (values > most))

@@ -37,7 +37,7 @@ def read_trc(path: Path | str) -> MarkerData:
     """
     path = Path(path)
     require_input_file(path, "TRC file")
-    lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
+    lines = path.read_text(encoding="utf-8-sig", errors="replace").splitlines()
     if len(lines) < 5 or not lines[0].startswith("PathFileType"):
         raise DataFileError(
             f"{path} is not a TRC file (no PathFileType header)", hint="export the markers as TRC"

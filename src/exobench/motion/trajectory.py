@@ -9,6 +9,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from exobench.errors import ExobenchError, UnknownJointError, format_choices
+from exobench.io.file_context import naming_file
+from exobench.io.input_file import require_input_file
 from exobench.io.timeseries import read_timeseries_csv, write_timeseries_csv
 
 FloatArray = NDArray[np.float64]
@@ -82,11 +84,14 @@ class JointTrajectory:
         Raises:
             TrajectoryError: If the file is missing or its columns are not joint angles.
         """
-        if not path.is_file():
-            raise TrajectoryError(f"trajectory file not found: {path}")
+        require_input_file(path, "trajectory file", TrajectoryError)
+        if not path.read_bytes().strip():
+            raise TrajectoryError(
+                f"{path} is empty", hint="write trajectories with JointTrajectory.save"
+            )
         try:
             columns, values = read_timeseries_csv(path)
-        except ValueError as error:
+        except (ValueError, UnicodeDecodeError) as error:
             raise TrajectoryError(f"{path}: not a numeric CSV table: {error}") from None
         if columns[0] != "time_s" or not all(
             c.startswith(PREFIX) and c.endswith(SUFFIX) for c in columns[1:]
@@ -96,4 +101,5 @@ class JointTrajectory:
                 hint="write trajectories with JointTrajectory.save",
             )
         names = tuple(c[len(PREFIX) : -len(SUFFIX)] for c in columns[1:])
-        return cls(values[:, 0], names, values[:, 1:])
+        with naming_file(path):
+            return cls(values[:, 0], names, values[:, 1:])

@@ -13,11 +13,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import cast
 
 import numpy as np
 import pinocchio as pin
-import trimesh
 from numpy.typing import NDArray
 
 from exobench.errors import (
@@ -28,6 +26,7 @@ from exobench.errors import (
 )
 from exobench.robot.description import RobotDescription
 from exobench.robot.jvrc1 import jvrc1_description
+from exobench.robot.mesh_file import read_mesh_file
 from exobench.robot.point_mass import PointMass
 from exobench.robot.urdf import LinkMesh, parse_urdf, read_link_meshes
 
@@ -267,7 +266,7 @@ def fit_sole(mesh: LinkMesh) -> tuple[tuple[float, float, float], tuple[float, f
     Returns:
         The centre of the bottom face [m] and the half length and width [m].
     """
-    loaded = cast(trimesh.Trimesh, trimesh.load(mesh.path, force="mesh"))
+    loaded = read_mesh_file(mesh.path)
     vertices = np.asarray(loaded.vertices) * np.asarray(mesh.scale)
     vertices = vertices @ mesh.origin[:3, :3].T + mesh.origin[:3, 3]
     low, high = vertices.min(axis=0), vertices.max(axis=0)

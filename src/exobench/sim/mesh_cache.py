@@ -11,12 +11,10 @@ import hashlib
 import os
 import tempfile
 from pathlib import Path
-from typing import cast
 
-import trimesh
-
-from exobench.errors import MeshNotFoundError, RobotModelError
+from exobench.errors import MeshNotFoundError
 from exobench.io.cache import cache_dir
+from exobench.robot.mesh_file import read_mesh_file
 
 MUJOCO_MESH_SUFFIXES = (".stl", ".obj", ".msh")
 
@@ -42,12 +40,7 @@ def mujoco_mesh(source: Path) -> Path:
     target = cache_dir() / "meshes" / f"{source.stem}-{digest}.stl"
     if target.is_file():
         return target
-    try:
-        mesh = cast(trimesh.Trimesh, trimesh.load(source, force="mesh"))
-    except Exception as error:  # trimesh raises many kinds; all mean "unreadable"
-        raise RobotModelError(f"cannot convert mesh {source}: {error}") from None
-    if len(mesh.faces) == 0:
-        raise RobotModelError(f"mesh {source} has no triangles")
+    mesh = read_mesh_file(source)
     target.parent.mkdir(parents=True, exist_ok=True)
     # Write then rename, so that concurrent runs never read a half-written file.
     fd, tmp = tempfile.mkstemp(dir=target.parent, suffix=".stl.tmp")

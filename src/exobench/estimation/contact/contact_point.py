@@ -23,9 +23,9 @@ import pinocchio as pin
 import trimesh
 from numpy.typing import NDArray
 
-from exobench.errors import RobotModelError
 from exobench.estimation.contact.line_of_action import LineOfAction
 from exobench.robot.geometry import load_geometry
+from exobench.robot.mesh_file import read_mesh_file
 from exobench.robot.model import RobotModel
 
 FloatArray = NDArray[np.float64]
@@ -89,10 +89,7 @@ class LinkMeshes:
             for item in self._objects.get(joint, []):
                 if not item.meshPath:
                     continue
-                try:
-                    mesh = cast(trimesh.Trimesh, trimesh.load(item.meshPath, force="mesh"))
-                except Exception as error:  # trimesh raises many kinds; all mean "unreadable"
-                    raise RobotModelError(f"cannot read mesh {item.meshPath}: {error}") from None
+                mesh = read_mesh_file(item.meshPath)
                 scale = np.eye(4)
                 scale[:3, :3] = np.diag(np.asarray(item.meshScale, dtype=float))
                 mesh.apply_transform(item.placement.homogeneous @ scale)

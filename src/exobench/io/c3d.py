@@ -217,7 +217,12 @@ def read_c3d(path: Path | str) -> C3dRecording:
         for name in _parameter(point_group, group_name, []):
             output_units[_text(name)] = unit
     marker_columns = [i for i, name in enumerate(labels) if name not in model_names]
-    check_finite_or_missing(path, positions[:, marker_columns, :], "the marker data")
+    check_finite_or_missing(
+        path,
+        positions[:, marker_columns, :],
+        "the marker data",
+        [f"{labels[i]} {a}" for i in marker_columns for a in "xyz"],
+    )
     check_marker_extent(path, positions[:, marker_columns, :], point_unit)
     if point_rate > 0:
         check_marker_speed(

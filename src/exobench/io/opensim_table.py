@@ -139,7 +139,7 @@ def read_opensim_table(path: Path | str) -> OpenSimTable:
             f"{path}: the header's nRows is {declared} but the file holds {len(rows)} rows",
             hint="fix nRows, or export the table again",
         )
-    check_finite_or_missing(path, table, "the table")
+    check_finite_or_missing(path, table, "the table", columns)
     gaps = np.argwhere(np.isnan(table))
     if gaps.size:
         row, column = (int(v) for v in gaps[0])

@@ -9,6 +9,7 @@ refuse the file, naming it, the contradiction and the likely cause.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -95,17 +96,28 @@ def check_time_column(
         )
 
 
-def check_finite_or_missing(path: Path, values: FloatArray, what: str) -> None:
+def check_finite_or_missing(
+    path: Path, values: FloatArray, what: str, columns: Sequence[str] = ()
+) -> None:
     """No infinite value (NaN is a missing sample, allowed).
 
+    Args:
+        path: The file (for the message).
+        values: (samples x ...) the values; a sample's values are flattened in ``columns``'
+            order.
+        what: What the values are ("the marker table").
+        columns: The name of each of a sample's values, for the message (optional).
+
     Raises:
-        DataFileError: Naming the first infinite cell's sample.
+        DataFileError: Naming the first infinite cell's sample (and column).
     """
-    bad = np.isinf(np.asarray(values, dtype=float))
+    array = np.asarray(values, dtype=float)
+    bad = np.isinf(array.reshape(array.shape[0], -1)) if array.size else np.zeros((0, 0), bool)
     if bad.any():
-        sample = int(np.argwhere(bad)[0][0]) + 1
+        sample, column = (int(v) for v in np.argwhere(bad)[0])
+        where = f", column {columns[column]!r}" if column < len(columns) else ""
         raise DataFileError(
-            f"{path}: {what} has an infinite value at sample {sample}",
+            f"{path}: {what} has an infinite value at sample {sample + 1}{where}",
             hint="remove or fill the sample",
         )
 

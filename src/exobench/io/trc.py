@@ -93,7 +93,12 @@ def read_trc(path: Path | str) -> MarkerData:
             hint="fix NumFrames, or export the recording again",
         )
     # Columns: frame number, time, then x, y, z of each marker.
-    check_finite_or_missing(path, table, "the marker table")
+    check_finite_or_missing(
+        path,
+        table,
+        "the marker table",
+        ["Frame#", "Time", *(f"{n} {a}" for n in names for a in "XYZ")],
+    )
     check_time_column(path, table[:, 1], rate, "DataRate")
     positions = table[:, 2:].reshape(len(rows), n_markers, 3) * scale
     check_marker_extent(path, positions, units)

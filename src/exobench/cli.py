@@ -782,7 +782,7 @@ def build_parser() -> argparse.ArgumentParser:
     chain.add_argument("--session", type=Path, help="a session.yaml (default: synthetic)")
     chain.add_argument("--trial", default="stoop_5kg_device", help="the trial (with the device)")
     chain.add_argument("--pressure-MPa", type=float, default=0.5, help="the device's pressure")
-    chain.add_argument("--duration-s", type=float, default=20.0, help="length of each step [s]")
+    chain.add_argument("--duration-s", type=float, default=28.0, help="length of each step [s]")
     chain.add_argument("--out", type=Path, required=True, help="run directory to create")
     chain.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
     chain.add_argument("--quiet", action="store_true", help="no progress lines")

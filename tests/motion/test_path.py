@@ -59,5 +59,5 @@ def test_trajectory_round_trip_and_errors(tmp_path):
     (tmp_path / "bad.csv").write_text("t,x\n0,1\n")
     with pytest.raises(TrajectoryError, match="columns"):
         JointTrajectory.load(tmp_path / "bad.csv")
-    with pytest.raises(TrajectoryError, match="not found"):
+    with pytest.raises(TrajectoryError, match="does not exist"):
         JointTrajectory.load(tmp_path / "missing.csv")

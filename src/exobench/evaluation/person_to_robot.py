@@ -51,7 +51,7 @@ class PersonToRobotConfig(StrictConfig):
 
     trial: str = "stoop_5kg_device"
     target_pressure_MPa: float = Field(default=0.5, ge=0.0, le=1.0)
-    duration_s: float = Field(default=20.0, gt=0.0, le=600.0)
+    duration_s: float = Field(default=28.0, gt=0.0, le=600.0)
     retarget: RetargetConfig = RetargetConfig()
 
 

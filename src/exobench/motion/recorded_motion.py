@@ -57,14 +57,17 @@ class RecordedMotionConfig(StrictConfig):
             multiple of the sequence's own pace (its duration's inverse, in ``x`` per second):
             the retargeting checked the motion's balance at its own timing, and driven faster
             (the tracker's own cap, 0.1 /s, is 1.3 times a retargeted stoop's pace) the upright
-            robot tipped onto its toes at the end of the rise and rocked heel to toe [-].
+            robot tipped onto its toes at the end of the rise and rocked heel to toe. The
+            default, 0.6, leaves the balance margin that the servos' sag under load takes
+            (the robot's measured CoM runs 1–3 cm ahead of the plan): the retargeted stoop's
+            chain gave 3.75 % RMS at 1, 3.35 % at 0.8, 1.41 % at 0.6 and 1.36 % at 0.5 [-].
     """
 
     trajectory: Path
     hold_duration_s: float = Field(default=4.0, gt=0, le=60)
     min_depth_m: float = Field(default=0.1, gt=0)
     own_share: Path | None = None
-    max_pace: float = Field(default=1.0, gt=0.0, le=10.0)
+    max_pace: float = Field(default=0.6, gt=0.0, le=10.0)
 
 
 MOVING_SHARE = 0.05

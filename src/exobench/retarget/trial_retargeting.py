@@ -109,7 +109,7 @@ class RetargetedTrialConfig(StrictConfig):
     hold_duration_s: float = Field(default=4.0, gt=0, le=60)
     min_depth_m: float = Field(default=0.1, gt=0)
     own_share: Path | None = None
-    max_pace: float = Field(default=1.0, gt=0.0, le=10.0)
+    max_pace: float = Field(default=0.6, gt=0.0, le=10.0)
 
     def recorded(
         self, robot: RobotModel, progress: Callable[[str], None] | None = None

@@ -64,23 +64,12 @@ def _cmd_robot_info(args: argparse.Namespace) -> int:
     return 0
 
 
-def _file_data(model: type[Any], path: Path) -> dict[str, Any]:
-    """A config file's mapping, validated on its own before options are laid over it.
-
-    A value the file gets wrong is named even where an option replaces it; its relative paths
-    are from its folder (an option's, from the current folder).
-    """
-    from exobench.io.config_file import config_file_data
-
-    return config_file_data(model, path)
-
-
 def _cmd_sim_stand(args: argparse.Namespace) -> int:
     from exobench.experiments.stand import StandConfig, run_stand
-    from exobench.io.config_file import validate_config
+    from exobench.io.config_file import config_file_data, validate_config
     from exobench.io.run_directory import check_new_run_directory
 
-    data = _file_data(StandConfig, args.config) if args.config else {}
+    data = config_file_data(StandConfig, args.config) if args.config else {}
     for key, value in (
         ("duration_s", args.duration),
         ("load_kg_per_wrist", args.load_kg_per_wrist),
@@ -102,10 +91,10 @@ def _cmd_sim_hold(args: argparse.Namespace) -> int:
     from exobench.devices.schedule import parse_schedule
     from exobench.experiments.hold import run_hold
     from exobench.experiments.hold_config import HoldConfig
-    from exobench.io.config_file import validate_config
+    from exobench.io.config_file import config_file_data, validate_config
     from exobench.io.run_directory import check_new_run_directory
 
-    data = _file_data(HoldConfig, args.config) if args.config else {}
+    data = config_file_data(HoldConfig, args.config) if args.config else {}
     if args.device == "none":
         data["device"] = None
     elif args.device is not None:
@@ -144,10 +133,10 @@ def _cmd_sim_hold(args: argparse.Namespace) -> int:
 def _cmd_run(args: argparse.Namespace) -> int:
     from exobench.experiments.lift_config import LiftRunConfig
     from exobench.experiments.lift_run import run_lift
-    from exobench.io.config_file import validate_config
+    from exobench.io.config_file import config_file_data, validate_config
     from exobench.io.run_directory import check_new_run_directory
 
-    data = _file_data(LiftRunConfig, args.config)
+    data = config_file_data(LiftRunConfig, args.config)
     if args.controller is not None:
         data["controller"] = {"type": args.controller}
     if args.duration is not None:

@@ -12,6 +12,7 @@ from pathlib import Path
 import yaml
 
 from exobench import __version__
+from exobench.errors import SimulationError
 from exobench.evaluation.condition_facts import ConditionFacts
 from exobench.evaluation.config import EvaluationConfig
 from exobench.evaluation.evaluation_summary import ConditionResult, EvaluationSummary
@@ -77,6 +78,16 @@ def write_performance_indicators(folder: Path, summary: EvaluationSummary) -> No
         (pi / f"{name}_waist_assist_mean_by_phase.yaml").write_text(yaml.safe_dump(document))
 
 
+def _stop_workers(pool: concurrent.futures.ProcessPoolExecutor) -> None:
+    """Terminate a process pool's workers (Python 3.14's ``terminate_workers``, else by hand)."""
+    terminate = getattr(pool, "terminate_workers", None)
+    if terminate is not None:
+        terminate()
+        return
+    for process in list(getattr(pool, "_processes", {}).values()):
+        process.terminate()
+
+
 def condition_workers(config: EvaluationConfig, workers: int | None) -> int:
     """How many processes run an evaluation's conditions.
 
@@ -124,11 +135,13 @@ def run_conditions(
         )
     done: dict[str, ConditionFacts] = {}
     context = multiprocessing.get_context("spawn")
-    with concurrent.futures.ProcessPoolExecutor(count, mp_context=context) as pool:
+    pool = concurrent.futures.ProcessPoolExecutor(count, mp_context=context)
+    try:
         futures = {
             pool.submit(run_condition, config, c, folder / "conditions" / c.name, False): c.name
             for c in config.conditions
         }
+        # A worker that dies breaks the pool: its future raises, it is not waited for forever.
         for future in concurrent.futures.as_completed(futures):
             name = futures[future]
             done[name] = future.result()
@@ -141,6 +154,19 @@ def run_conditions(
                     file=sys.stderr,
                     flush=True,
                 )
+    except concurrent.futures.process.BrokenProcessPool:
+        _stop_workers(pool)
+        raise SimulationError(
+            "a process running a condition died (killed, or out of memory)",
+            hint="run the evaluation again, or with --workers 1",
+        ) from None
+    except BaseException:
+        # On an error, Ctrl-C or SIGTERM the workers are stopped before the run directory is
+        # removed, so that none writes into it afterwards.
+        _stop_workers(pool)
+        raise
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
     return {c.name: done[c.name] for c in config.conditions}
 
 

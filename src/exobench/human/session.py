@@ -41,16 +41,15 @@ class EmgSessionConfig(StrictConfig):
     """Which EMG channels are the erector spinae, and how to process them."""
 
     channels: tuple[str, ...] = Field(min_length=1, description="EMG channel names")
+    settings: EmgSettings = Field(default_factory=EmgSettings)
+    rest: str | None = Field(None, description="EMG file of the subject at rest (noise floor)")
+    mvc: str | None = Field(None, description="EMG file of a maximal contraction")
 
     @field_validator("channels")
     @classmethod
     def _unique_channels(cls, channels: tuple[str, ...]) -> tuple[str, ...]:
         require_unique(list(channels), "EMG channel names")
         return channels
-
-    settings: EmgSettings = Field(default_factory=EmgSettings)
-    rest: str | None = Field(None, description="EMG file of the subject at rest (noise floor)")
-    mvc: str | None = Field(None, description="EMG file of a maximal contraction")
 
 
 class TrialConfig(StrictConfig):

@@ -94,3 +94,69 @@ def test_a_reader_that_stops_reading_is_no_traceback():
     )
     assert len(result.stdout) == 100
     assert "Traceback" not in result.stderr and "BrokenPipe" not in result.stderr
+
+
+def _conditions_running(tmp_path, config_text: str) -> subprocess.Popen[str]:
+    """An evaluation of two conditions in two processes, started and past its set-up."""
+    config = tmp_path / "two.yaml"
+    config.write_text(config_text)
+    out = tmp_path / "new" / "eval"
+    command = [sys.executable, "-m", "exobench.cli", "evaluate", str(config), "--workers", "2"]
+    process = subprocess.Popen(
+        [*command, "--quiet", "--out", str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    deadline = time.monotonic() + 120
+    conditions = tmp_path / "new"
+    while time.monotonic() < deadline and not list(conditions.glob(".eval.partial-*/conditions/*")):
+        time.sleep(0.2)
+    assert list(conditions.glob(".eval.partial-*/conditions/*")), "the conditions never started"
+    time.sleep(2.0)
+    return process
+
+
+TWO_CONDITIONS = (
+    "duration_s: 60\nrender: false\n"
+    "conditions:\n  - {name: a, load_kg: 4}\n  - {name: b, load_kg: 6}\n"
+)
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
+@pytest.mark.parametrize("how", ["sigterm", "ctrl-c", "a-worker-killed"])
+def test_parallel_conditions_stop_cleanly(tmp_path, how):
+    # Issue 16's worker processes: stopped with the command, nothing left, none still running.
+    run = tmp_path / "run"
+    run.mkdir()
+    process = _conditions_running(run, TWO_CONDITIONS)
+    group = subprocess.run(["pgrep", "-g", str(process.pid)], capture_output=True, text=True)
+    workers = [int(p) for p in group.stdout.split() if int(p) != process.pid]
+    assert workers, "no worker processes"
+    if how == "sigterm":
+        os.kill(process.pid, signal.SIGTERM)
+    elif how == "ctrl-c":
+        os.killpg(process.pid, signal.SIGINT)
+    else:
+        os.kill(workers[-1], signal.SIGKILL)
+    _, err = process.communicate(timeout=120)
+    expected = {"sigterm": 143, "ctrl-c": 130, "a-worker-killed": 2}[how]
+    assert process.returncode == expected, err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1, err
+    assert sorted(run.iterdir()) == [run / "two.yaml"]
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline and any(_alive(p) for p in workers):
+        time.sleep(0.2)
+    assert not any(_alive(p) for p in workers)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    # A zombie (exited, not yet reaped by its dead parent's reaper) counts as gone.
+    with open(f"/proc/{pid}/stat") as stat:
+        return stat.read().split()[2] != "Z"

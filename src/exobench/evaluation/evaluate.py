@@ -18,6 +18,7 @@ from exobench.evaluation.config import EvaluationConfig
 from exobench.evaluation.evaluation_summary import ConditionResult, EvaluationSummary
 from exobench.evaluation.indices import MOMENT_ARM_M, lumbar_indices
 from exobench.evaluation.metrics import ConditionTables, condition_metrics
+from exobench.evaluation.process_pool import stop_workers
 from exobench.evaluation.protocol import run_condition
 from exobench.evaluation.report import build_report
 from exobench.io.run_directory import run_directory, write_json, write_resolved_config
@@ -76,16 +77,6 @@ def write_performance_indicators(folder: Path, summary: EvaluationSummary) -> No
             "value": [float(per_phase[p]["waist"].mean_Nm) for p in per_phase],
         }
         (pi / f"{name}_waist_assist_mean_by_phase.yaml").write_text(yaml.safe_dump(document))
-
-
-def _stop_workers(pool: concurrent.futures.ProcessPoolExecutor) -> None:
-    """Terminate a process pool's workers (Python 3.14's ``terminate_workers``, else by hand)."""
-    terminate = getattr(pool, "terminate_workers", None)
-    if terminate is not None:
-        terminate()
-        return
-    for process in list(getattr(pool, "_processes", {}).values()):
-        process.terminate()
 
 
 def condition_workers(config: EvaluationConfig, workers: int | None) -> int:
@@ -155,7 +146,7 @@ def run_conditions(
                     flush=True,
                 )
     except concurrent.futures.process.BrokenProcessPool:
-        _stop_workers(pool)
+        stop_workers(pool)
         raise SimulationError(
             "a process running a condition died (killed, or out of memory)",
             hint="run the evaluation again, or with --workers 1",
@@ -163,7 +154,7 @@ def run_conditions(
     except BaseException:
         # On an error, Ctrl-C or SIGTERM the workers are stopped before the run directory is
         # removed, so that none writes into it afterwards.
-        _stop_workers(pool)
+        stop_workers(pool)
         raise
     finally:
         pool.shutdown(wait=True, cancel_futures=True)

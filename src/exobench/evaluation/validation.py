@@ -25,6 +25,7 @@ from typing import Any
 from pydantic import Field, model_validator
 
 from exobench.evaluation.config import EvaluationConfig
+from exobench.evaluation.process_pool import stop_workers
 from exobench.io.config_file import MAX_SEED, StrictConfig, require_unique
 from exobench.robot.inertial_error import InertialErrorConfig
 from exobench.sim.config import NoiseConfig, TorqueSensingConfig
@@ -252,8 +253,13 @@ def run_validation(
                 pool.submit(_run_one, evaluation, folder / "runs" / name): name
                 for name, (_, _, evaluation) in jobs.items()
             }
-            for future in concurrent.futures.as_completed(futures):
-                done(futures[future], future.result())
+            try:
+                for future in concurrent.futures.as_completed(futures):
+                    done(futures[future], future.result())
+            except BaseException:
+                # Ctrl-C or SIGTERM: the runs under way are stopped, not waited for.
+                stop_workers(pool)
+                raise
     rows = []
     for name, (case, seed, _) in jobs.items():
         rows.extend(error_rows(name, case, seed, results[name]))

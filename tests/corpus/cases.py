@@ -1434,3 +1434,24 @@ def _(ws: Workspace) -> Args:
     ws.scale_columns("trc", 0.1, 2)
     _trc_header(ws, "Units", "cm")
     return analyze(ws)
+
+
+@case(
+    "grf-centre-of-pressure-missing-under-load", 2, "stoop_5kg_device_grf.mot", "centre of pressure"
+)
+def _(ws: Workspace) -> Args:
+    ws.set_cell("grf", 40, 4, "nan")
+    return analyze(ws)
+
+
+@case("grf-centre-of-pressure-missing-off-the-plate", 7, "run directory", expect="accepted")
+def _(ws: Workspace) -> Args:
+    # No force, no centre of pressure: a plate nobody stands on, valid after all.
+    def unload(rows: list[str]) -> list[str]:
+        cells = rows[40].split("\t")
+        cells[1:7] = ["0", "0", "0", "nan", "nan", "nan"]
+        rows[40] = "\t".join(cells)
+        return rows
+
+    ws.edit_rows("grf", unload)
+    return analyze(ws)

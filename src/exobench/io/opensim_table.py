@@ -140,13 +140,6 @@ def read_opensim_table(path: Path | str) -> OpenSimTable:
             hint="fix nRows, or export the table again",
         )
     check_finite_or_missing(path, table, "the table", columns)
-    gaps = np.argwhere(np.isnan(table))
-    if gaps.size:
-        row, column = (int(v) for v in gaps[0])
-        raise DataFileError(
-            f"{path}: column '{columns[column]}' is NaN at row {row + 1}",
-            hint="a table needs a number in every cell: fill or cut the gap",
-        )
     check_time_column(path, table[:, 0], None)
     values = table[:, 1:]
     names = tuple(columns[1:])
@@ -170,6 +163,23 @@ def read_opensim_table(path: Path | str) -> OpenSimTable:
     return OpenSimTable(name, names, table[:, 0], values, header)
 
 
+def check_no_nan(
+    path: Path, table: OpenSimTable, columns: tuple[str, ...] | list[str], why: str
+) -> None:
+    """No NaN in the given columns of a table (NaN is a gap: allowed where a reader fills it).
+
+    Raises:
+        DataFileError: Naming the first NaN's column and row.
+    """
+    for name in columns:
+        gaps = np.flatnonzero(np.isnan(table.column(name)))
+        if gaps.size:
+            raise DataFileError(
+                f"{path}: column '{name}' is NaN at row {int(gaps[0]) + 1}",
+                hint=f"{why}: fill or cut the gap",
+            )
+
+
 def read_motion(path: Path | str) -> OpenSimTable:
     """Read an OpenSim motion (`.mot` of coordinates) and check its angles are radians now.
 
@@ -178,6 +188,7 @@ def read_motion(path: Path | str) -> OpenSimTable:
             that says ``inDegrees=no``).
     """
     table = read_opensim_table(path)
+    check_no_nan(Path(path), table, table.columns, "a motion needs every coordinate at every row")
     angular = [i for i, c in enumerate(table.columns) if not is_translation(c)]
     check_angle_range(
         Path(path), tuple(table.columns[i] for i in angular), table.values[:, angular]

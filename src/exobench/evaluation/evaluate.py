@@ -137,11 +137,12 @@ def run_conditions(
             name = futures[future]
             done[name] = future.result()
             if show_progress:
+                # Conditions run side by side: no time left is guessed from the ones done.
                 elapsed = time.perf_counter() - start
-                left = elapsed / len(done) * (len(futures) - len(done))
+                left = len(futures) - len(done)
                 print(
-                    f"[{len(done)}/{len(futures)}] {name}: done in {elapsed:.0f} s "
-                    f"(about {left:.0f} s left)",
+                    f"[{len(done)}/{len(futures)}] {name}: done after {elapsed:.0f} s"
+                    + (f" ({left} still to finish)" if left else ""),
                     file=sys.stderr,
                     flush=True,
                 )

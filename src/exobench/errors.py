@@ -6,6 +6,9 @@ about it. The CLI prints ``error: <message> (<hint>)`` and exits with code 2.
 
 from __future__ import annotations
 
+from collections import Counter
+from collections.abc import Iterable
+
 
 class ExobenchError(Exception):
     """Root of all exobench errors.
@@ -125,3 +128,9 @@ def format_choices(names: list[str] | tuple[str, ...], limit: int = 12) -> str:
     if len(names) > limit:
         shown += f", ... ({len(names)} in all)"
     return shown
+
+
+def repeated_names(names: Iterable[str]) -> list[str]:
+    """The names given more than once, sorted (for a message saying which)."""
+    counts = Counter(names)
+    return sorted(name for name, count in counts.items() if count > 1)

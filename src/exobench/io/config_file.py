@@ -16,7 +16,7 @@ from typing import Any, TypeVar, Union, get_args, get_origin
 import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError, model_validator
 
-from exobench.errors import ConfigError
+from exobench.errors import ConfigError, repeated_names
 
 ConfigT = TypeVar("ConfigT", bound="StrictConfig")
 
@@ -58,7 +58,7 @@ def require_unique(names: list[str], what: str) -> None:
         names: The names, e.g. of a config's trials or conditions.
         what: What they name, for the message ("trial names").
     """
-    repeated = sorted({n for n in names if names.count(n) > 1})
+    repeated = repeated_names(names)
     if repeated:
         raise ValueError(f"{what} must be unique; given twice: {', '.join(repeated)}")
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from exobench.errors import DataFileError
+from exobench.errors import DataFileError, repeated_names
 from exobench.io.analog_data import AnalogData, unit_to_si
 from exobench.io.input_file import require_input_file
 from exobench.io.text_rows import numeric_row
@@ -95,7 +95,7 @@ def read_emg_csv(path: Path | str, time_column: str = "time") -> AnalogData:
         names.append(name)
         units.append(si_unit)
         factors.append(factor)
-    repeated = sorted({n for n in names if names.count(n) > 1})
+    repeated = repeated_names(names)
     if repeated:
         raise DataFileError(
             f"{path}: channel {', '.join(repeated)} is named twice in the header",

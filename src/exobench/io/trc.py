@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from exobench.errors import DataFileError, format_choices
+from exobench.errors import DataFileError, format_choices, repeated_names
 from exobench.io.analog_data import unit_to_si
 from exobench.io.input_file import require_input_file
 from exobench.io.marker_data import MarkerData
@@ -61,7 +61,7 @@ def read_trc(path: Path | str) -> MarkerData:
             f"{path}: the header declares {n_markers} markers but names {len(names)}",
             hint="the file is garbled; export it again",
         )
-    repeated = sorted({n for n in names if names.count(n) > 1})
+    repeated = repeated_names(names)
     if repeated:
         raise DataFileError(
             f"{path}: marker {format_choices(repeated)} is named twice in the header",

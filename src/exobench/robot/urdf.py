@@ -11,7 +11,13 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from exobench.errors import MeshNotFoundError, RobotModelError, URDFNotFoundError, format_choices
+from exobench.errors import (
+    MeshNotFoundError,
+    RobotModelError,
+    URDFNotFoundError,
+    format_choices,
+    repeated_names,
+)
 
 
 @dataclass(frozen=True)
@@ -105,7 +111,7 @@ def _check_tree(root: ET.Element, path: Path) -> None:
     """
     for owner in ("link", "joint"):
         names = [element.get("name", "") for element in root.findall(owner)]
-        repeated = sorted({n for n in names if names.count(n) > 1})
+        repeated = repeated_names(names)
         if repeated:
             raise RobotModelError(
                 f"{path}: {owner} {format_choices(repeated)} is defined twice",

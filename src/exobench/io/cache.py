@@ -6,7 +6,10 @@ Outside the source tree, in ``$EXOBENCH_CACHE_DIR`` or ``$XDG_CACHE_HOME/exobenc
 
 from __future__ import annotations
 
+import contextlib
 import os
+import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 
@@ -15,3 +18,25 @@ def cache_dir() -> Path:
     if "EXOBENCH_CACHE_DIR" in os.environ:
         return Path(os.environ["EXOBENCH_CACHE_DIR"])
     return Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "exobench"
+
+
+def write_cache_file(path: Path, write: Callable[[Path], object]) -> None:
+    """Write a cached file whole or not at all: into a temporary file beside it, then renamed.
+
+    Processes filling the cache at once (parallel conditions, validation workers) never read a
+    half-written file.
+
+    Args:
+        path: The cached file.
+        write: Writes the content to the path it is given.
+    """
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=f"{path.suffix}.tmp")
+    os.close(fd)
+    try:
+        write(Path(tmp))
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.remove(tmp)
+        raise

@@ -12,15 +12,12 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
-import tempfile
-from pathlib import Path
 
 import numpy as np
 from pydantic import Field
 
 from exobench.errors import ExobenchError
-from exobench.io.cache import cache_dir
+from exobench.io.cache import cache_dir, write_cache_file
 from exobench.io.config_file import StrictConfig
 from exobench.motion.trajectory import JointTrajectory
 from exobench.robot.dynamics import center_of_mass, frame_placement
@@ -196,16 +193,11 @@ def lift_trajectory(robot: RobotModel, config: LiftMotionConfig | None = None) -
     if not (path.is_file() and phases_path.is_file()):
         trajectory = solve_lift(robot, config)
         path.parent.mkdir(parents=True, exist_ok=True)
-        # Both files written then renamed: processes solving the same lift at once (parallel
-        # conditions, validation workers) never read a half-written one.
-        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".csv.tmp")
-        os.close(fd)
-        trajectory.save(Path(tmp))
-        fd, tmp_phases = tempfile.mkstemp(dir=path.parent, suffix=".json.tmp")
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
-            handle.write(json.dumps(trajectory.phases))
-        os.replace(tmp_phases, phases_path)
-        os.replace(tmp, path)
+        # The phases first: a process that finds the trajectory finds both.
+        write_cache_file(
+            phases_path, lambda p: p.write_text(json.dumps(trajectory.phases), encoding="utf-8")
+        )
+        write_cache_file(path, trajectory.save)
     # Always the trajectory as read back from the file: the file's decimals are what every
     # later run gets, so the run that solved the lift gives the same numbers as those after it.
     loaded = JointTrajectory.load(path)

@@ -12,8 +12,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
-import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -24,7 +22,7 @@ from pydantic import Field
 
 from exobench.errors import RetargetError
 from exobench.human.session import load_session
-from exobench.io.cache import cache_dir
+from exobench.io.cache import cache_dir, write_cache_file
 from exobench.io.config_file import StrictConfig
 from exobench.io.run_directory import write_json
 from exobench.motion.recorded_motion import RecordedMotionConfig
@@ -184,16 +182,9 @@ def retargeted_trial(
         say(f"retargeting {session.name}'s trial {trial} (cached for later runs)")
         done = retarget_recording(recording, robot, config, input_name=str(session), progress=say)
         summary = retarget_summary(done.result, done.robot, done.source)
-        folder.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=folder, suffix=".csv.tmp")
-        os.close(fd)
-        done.result.trajectory.save(Path(tmp))
-        fd, tmp_summary = tempfile.mkstemp(dir=folder, suffix=".json.tmp")
-        os.close(fd)
-        write_json(Path(tmp_summary), summary)
-        # Renamed into place, summary first: a process that finds the trajectory finds both.
-        os.replace(tmp_summary, summary_path)
-        os.replace(tmp, path)
+        # The summary first: a process that finds the trajectory finds both.
+        write_cache_file(summary_path, lambda p: write_json(p, summary))
+        write_cache_file(path, done.result.trajectory.save)
     verdict = json.loads(summary_path.read_text())["verdict"]
     if verdict != "ok":
         raise RetargetError(

@@ -8,12 +8,10 @@ converted again.
 from __future__ import annotations
 
 import hashlib
-import os
-import tempfile
 from pathlib import Path
 
 from exobench.errors import MeshNotFoundError
-from exobench.io.cache import cache_dir
+from exobench.io.cache import cache_dir, write_cache_file
 from exobench.robot.mesh_file import read_mesh_file
 
 MUJOCO_MESH_SUFFIXES = (".stl", ".obj", ".msh")
@@ -41,10 +39,5 @@ def mujoco_mesh(source: Path) -> Path:
     if target.is_file():
         return target
     mesh = read_mesh_file(source)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    # Write then rename, so that concurrent runs never read a half-written file.
-    fd, tmp = tempfile.mkstemp(dir=target.parent, suffix=".stl.tmp")
-    os.close(fd)
-    mesh.export(tmp, file_type="stl")
-    os.replace(tmp, target)
+    write_cache_file(target, lambda p: mesh.export(str(p), file_type="stl"))
     return target

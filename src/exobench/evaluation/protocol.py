@@ -23,6 +23,7 @@ from exobench.evaluation.assist_extraction import device_force_at, extract_assis
 from exobench.evaluation.condition_facts import ConditionFacts, StripOutcome
 from exobench.evaluation.config import ConditionConfig, EvaluationConfig
 from exobench.evaluation.exact_replay import replay_measured_angles
+from exobench.experiments.lift_config import LiftRunConfig
 from exobench.experiments.lift_run import lift_scenario
 from exobench.experiments.lift_setup import LiftSetup
 from exobench.experiments.path_run import PathRunRecording, run_path_scenario
@@ -72,7 +73,9 @@ def run_condition(
         else None
     )
     try:
-        facts = _steps_2_and_3(config, condition, folder, scenario, step1, index, show_progress)
+        facts = _steps_2_and_3(
+            config, condition, run, folder, scenario, step1, index, show_progress
+        )
     except BaseException:
         if strip is not None:
             strip.cancel()
@@ -88,6 +91,7 @@ def run_condition(
 def _steps_2_and_3(
     config: EvaluationConfig,
     condition: ConditionConfig,
+    run: LiftRunConfig,
     folder: Path,
     scenario: Scenario[LiftSetup],
     step1: PathRunRecording,
@@ -95,7 +99,6 @@ def _steps_2_and_3(
     show_progress: bool,
 ) -> ConditionFacts:
     """Step 2 (the replay without the device), step 3 (the subtraction), the tables, the facts."""
-    run = config.run_config(condition)
     robot, setup = scenario.robot, scenario.plan
     with_device = step1.run.series
     columns = sensor_columns(robot)

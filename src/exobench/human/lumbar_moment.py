@@ -115,14 +115,14 @@ def exobench_moment(
     """IK (or the trial's angles), smoothing, and Pinocchio's inverse dynamics (Eq. 2.2)."""
     say(f"{trial.name}: kinematics")
     kinematics, rms, filled, left = _kinematics(human, trial, root, session)
-    model = with_load_and_device(human, trial.load_kg, worn_device(session, trial))
+    device = worn_device(session, trial)
+    model = with_load_and_device(human, trial.load_kg, device)
     say(f"{trial.name}: inverse dynamics")
     bottom_up = None
     if trial.force_plates is not None:
         plates = root / trial.force_plates
         try:
             wrench = read_ground_wrench(plates, kinematics.times_s)
-            device = worn_device(session, trial)
             carried = f"the subject ({session.subject.mass_kg:g} kg), the load "
             carried += f"({trial.load_kg:g} kg)"
             carried += f" and the device ({device.mass_kg:g} kg)" if device is not None else ""

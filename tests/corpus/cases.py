@@ -369,13 +369,19 @@ def _(ws: Workspace) -> Args:
     return analyze(ws)
 
 
-@case("emg-clipped", 2, "clip")
-def _(ws: Workspace) -> Args:
+def _clip_emg(ws: Workspace) -> None:
+    """Clip the device trial's EMG at ±20 µV, as a saturated amplifier would."""
+
     def clip(row: str) -> str:
         cells = row.split(",")
         return ",".join(cells[:1] + [f"{max(-2e-5, min(2e-5, float(c))):.9g}" for c in cells[1:]])
 
     ws.edit_rows("emg", lambda rows: [clip(r) for r in rows])
+
+
+@case("emg-clipped", 2, "clip")
+def _(ws: Workspace) -> Args:
+    _clip_emg(ws)
     return analyze(ws)
 
 
@@ -387,10 +393,7 @@ def _(ws: Workspace) -> Args:
 
 @case("emg-shifted-in-time", 2, "")
 def _(ws: Workspace) -> Args:
-    ws.edit_rows(
-        "emg",
-        lambda rows: [f"{float(r.split(',')[0]) + 100:.6f}," + r.split(",", 1)[1] for r in rows],
-    )
+    ws.shift_time("emg", 100.0)
     return analyze(ws)
 
 
@@ -442,12 +445,7 @@ def _(ws: Workspace) -> Args:
 
 @case("grf-shifted-in-time", 2, "")
 def _(ws: Workspace) -> Args:
-    ws.edit_rows(
-        "grf",
-        lambda rows: [
-            f"{float(r.split(chr(9))[0]) + 100:.6f}\t" + r.split("\t", 1)[1] for r in rows
-        ],
-    )
+    ws.shift_time("grf", 100.0)
     return analyze(ws)
 
 
@@ -582,27 +580,27 @@ def _session_case(name: str, klass: int, change: Callable[[dict], object], *ment
     CASES.append(Case(f"session-{name}", klass, build, mentions))
 
 
+def _parent(config: dict, path: str) -> tuple[dict | list, str | int]:
+    """The mapping or list holding a dotted path's last key (list indices are numbers)."""
+    *parents, last = path.split(".")
+    node: dict | list = config
+    for key in parents:
+        node = node[int(key)] if isinstance(node, list) else node[key]
+    return node, int(last) if isinstance(node, list) else last
+
+
 def _set(path: str, value: object) -> Callable[[dict], None]:
     def change(config: dict) -> None:
-        *parents, last = path.split(".")
-        node = config
-        for key in parents:
-            node = node[int(key)] if isinstance(node, list) else node[key]
-        if isinstance(node, list):
-            node[int(last)] = value
-        else:
-            node[last] = value
+        node, key = _parent(config, path)
+        node[key] = value
 
     return change
 
 
 def _drop(path: str) -> Callable[[dict], None]:
     def change(config: dict) -> None:
-        *parents, last = path.split(".")
-        node = config
-        for key in parents:
-            node = node[int(key)] if isinstance(node, list) else node[key]
-        del node[last]
+        node, key = _parent(config, path)
+        del node[key]
 
     return change
 
@@ -1203,12 +1201,7 @@ def _(ws: Workspace) -> Args:
 
 @case("grf-shifted-downgraded", 2, "analysed without its force plates", expect="warning")
 def _(ws: Workspace) -> Args:
-    ws.edit_rows(
-        "grf",
-        lambda rows: [
-            f"{float(r.split(chr(9))[0]) + 100:.6f}\t" + r.split("\t", 1)[1] for r in rows
-        ],
-    )
+    ws.shift_time("grf", 100.0)
     ws.session(lambda c: c.__setitem__("force_plate_mismatch", "warn"))
     return analyze(ws)
 
@@ -1216,11 +1209,7 @@ def _(ws: Workspace) -> Args:
 @case("emg-clipped-downgraded", 2, "run directory", expect="accepted")
 def _(ws: Workspace) -> Args:
     # `emg.settings.bad_channels: warn` analyses clipped EMG anyway (the summary lists them).
-    def clip(row: str) -> str:
-        cells = row.split(",")
-        return ",".join(cells[:1] + [f"{max(-2e-5, min(2e-5, float(c))):.9g}" for c in cells[1:]])
-
-    ws.edit_rows("emg", lambda rows: [clip(r) for r in rows])
+    _clip_emg(ws)
     ws.session(lambda c: c["emg"]["settings"].__setitem__("bad_channels", "warn"))
     return analyze(ws)
 

@@ -197,6 +197,19 @@ class Workspace:
 
         return self.edit_rows(name, change)
 
+    def shift_time(self, name: str, offset_s: float) -> Path:
+        """Move a table's time (its first column) by ``offset_s`` [s]."""
+
+        def change(rows: list[str]) -> list[str]:
+            separator = "," if "," in rows[0] else "\t"
+            return [
+                f"{float(r.split(separator)[0]) + offset_s:.6f}{separator}"
+                + r.split(separator, 1)[1]
+                for r in rows
+            ]
+
+        return self.edit_rows(name, change)
+
     def truncate(self, name: str, fraction: float) -> Path:
         """Cut a file's bytes to a fraction of its size (mid-line or mid-record)."""
         data = self.path(name).read_bytes()

@@ -46,7 +46,6 @@ def test_naming_file_puts_the_file_in_front_once(tmp_path):
 class _Files(StrictConfig):
     table: Path
     other: Path | None = None
-    nested: tuple[_Item, ...] = ()
 
 
 def test_relative_paths_in_a_config_file_are_from_its_folder(tmp_path, monkeypatch):

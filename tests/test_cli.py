@@ -143,5 +143,7 @@ def test_bench_writes_the_figures(tmp_path, capsys):
         "retarget_frames_per_s",
         "contact_step_us",
         "contact_free_step_us",
+        "contact_step_us_three",
+        "contact_step_us_three_p99",
     ):
         assert figures[key] > 0

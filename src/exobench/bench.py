@@ -225,16 +225,15 @@ def retarget_frames_per_s(repeats: int = 3) -> dict[str, float]:
     }
 
 
-def contact_step_us() -> dict[str, float]:
-    """Time of one `ContactEstimator.step` [µs], with and without a contact (median).
+def _estimator_step_times(config: Any, touched_when: int) -> tuple[list[float], list[float]]:
+    """How long each `ContactEstimator.step` of a scenario's readings takes [s].
 
-    The thesis's elbow pull: with the contact on, a step also searches the link, fits the line
-    of action and crosses it with the mesh.
+    Returns:
+        The steps while at least ``touched_when`` contacts are found, and those while none is.
     """
     from exobench.estimation.contact.contact_estimator import ContactEstimator
-    from exobench.experiments.contact_run import ContactScenarioConfig, contact_scenario_run
+    from exobench.experiments.contact_run import contact_scenario_run
 
-    config = ContactScenarioConfig()
     robot, thresholds, _, monitor = contact_scenario_run(config)
     estimator = ContactEstimator(robot, thresholds, config.estimator)
     estimator.reset(monitor.readings[0])
@@ -244,10 +243,39 @@ def contact_step_us() -> dict[str, float]:
         for reading in monitor.readings[1:]:
             start = time.perf_counter()
             estimate = estimator.step(reading)
-            (touched if estimate.line is not None else free).append(time.perf_counter() - start)
+            elapsed = time.perf_counter() - start
+            if len(estimate.contacts) >= touched_when:
+                touched.append(elapsed)
+            elif not estimate.in_contact:
+                free.append(elapsed)
+    return touched, free
+
+
+def contact_step_us() -> dict[str, float]:
+    """Time of one `ContactEstimator.step` [µs] (medians; the 99th percentile for three).
+
+    One contact: the thesis's elbow pull; a step also searches the link, fits the line of action
+    and crosses it with the mesh. Three: `examples/contact_three_pushes.yaml`'s pushes, told
+    apart by the `MultiContactTracker` (a search of the candidates every 50 ms and while a
+    contact comes or goes, tracked in between).
+    """
+    from exobench.estimation.contact.contact_estimator import ContactEstimatorConfig
+    from exobench.experiments.contact_run import THREE_PUSHES, ContactScenarioConfig
+
+    one, free = _estimator_step_times(ContactScenarioConfig(), 1)
+    three_at_once = ContactScenarioConfig(
+        duration_s=3.8,
+        probes=THREE_PUSHES,
+        estimator=ContactEstimatorConfig(kind="push", max_contacts=3),
+    )
+    three, _ = _estimator_step_times(three_at_once, 3)
     return {
-        "contact_step_us": float(np.median(touched)) * 1e6 if touched else float("nan"),
+        "contact_step_us": float(np.median(one)) * 1e6 if one else float("nan"),
         "contact_free_step_us": float(np.median(free)) * 1e6 if free else float("nan"),
+        "contact_step_us_three": float(np.median(three)) * 1e6 if three else float("nan"),
+        "contact_step_us_three_p99": float(np.percentile(three, 99)) * 1e6
+        if three
+        else float("nan"),
     }
 
 

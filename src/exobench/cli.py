@@ -310,13 +310,16 @@ def _cmd_contact(args: argparse.Namespace) -> int:
     summary = run_contact(config, args.out, overwrite=args.overwrite, show_progress=not args.quiet)
 
     print(
-        f"{summary['probe']} on {summary['link']}: detected after "
-        f"{_shown(summary['detection_latency_s'], 1000, 'ms')}, force error "
-        f"{_shown(summary['force_error_N'], 1, 'N')} (median), link right "
-        f"{_shown(summary['link_accuracy'], 100, '%', 0)} of the contact time, "
-        f"point error {_shown(summary['point_error_median_m'], 1000, 'mm')} (median), "
+        f"detected after {_shown(summary['detection_latency_s'], 1000, 'ms')}, "
         f"false detections {_shown(summary['false_positive_s'], 1000, 'ms')}"
     )
+    for contact in summary["contacts"]:
+        print(
+            f"{contact['probe']} on {contact['truth_link']}: force error "
+            f"{_shown(contact['force_error_N'], 1, 'N')} (median), link right "
+            f"{_shown(contact['link_accuracy'], 100, '%', 0)} of the contact time, "
+            f"point error {_shown(contact['point_error_median_m'], 1000, 'mm')} (median)"
+        )
     print(f"summary: {args.out / 'summary.json'}; figures: force.png, where.png")
     return 0
 

@@ -6,6 +6,7 @@ from pathlib import Path
 import pytest
 
 from exobench.cli import main
+from tests.rendering import check_snapshot
 
 
 @pytest.mark.slow
@@ -77,10 +78,12 @@ def test_a_bad_contact_config_is_one_line_and_writes_nothing(tmp_path, capsys):
         "contact_left_elbow_hrp4",
         "contact_right_elbow_moving",
         "contact_trunk_push",
+        "contact_three_pushes",
+        "contact_lift_push",
     ],
 )
 def test_the_shipped_scenarios_touch_their_links_surface(jvrc, name):
-    """Each example's probe acts at a point of its link's surface (within 1 mm of the mesh)."""
+    """Each example's probes act at a point of their link's surface (within 1 mm of the mesh)."""
     import numpy as np
 
     from exobench.estimation.contact.contact_point import LinkMeshes
@@ -88,11 +91,89 @@ def test_the_shipped_scenarios_touch_their_links_surface(jvrc, name):
     from exobench.io.config_file import load_config
 
     config = load_config(ContactScenarioConfig, Path("examples") / f"{name}.yaml")
-    frame = jvrc.pinocchio.frames[jvrc.frame_id(config.probe.link)]
-    mesh = LinkMeshes(jvrc).joint_mesh(int(frame.parentJoint))
-    point = frame.placement.act(np.asarray(config.probe.point_in_link_m))
-    _, distance, _ = mesh.nearest.on_surface(point[None])
-    assert distance[0] < 1e-3
+    for probe in config.all_probes:
+        frame = jvrc.pinocchio.frames[jvrc.frame_id(probe.link)]
+        mesh = LinkMeshes(jvrc).joint_mesh(int(frame.parentJoint))
+        point = frame.placement.act(np.asarray(probe.point_in_link_m))
+        _, distance, _ = mesh.nearest.on_surface(point[None])
+        assert distance[0] < 1e-3, probe.name
+
+
+@pytest.mark.slow
+def test_three_pushes_at_once_are_told_apart(tmp_path):
+    """Issue 15: three simultaneous contacts, links right >= 90 %, point median <= 3 cm."""
+    out = tmp_path / "three"
+    assert (
+        main(["contact", "examples/contact_three_pushes.yaml", "--out", str(out), "--quiet"]) == 0
+    )
+    summary = json.loads((out / "summary.json").read_text())
+    assert not summary["fell"]
+    assert [c["truth_link"] for c in summary["contacts"]] == [
+        "WAIST_R_S",
+        "L_HIP_Y_S",
+        "R_ELBOW_P_S",
+    ]
+    # Measured: links right 99-100 %, points 16, 14 and 3 mm, forces 2.2, 2.4 and 0.2 N off.
+    for contact in summary["contacts"]:
+        assert contact["link_accuracy"] >= 0.95, contact
+        assert contact["point_error_median_m"] <= 0.03, contact
+        assert contact["force_error_N"] <= 3.0, contact
+    assert summary["false_positive_s"] == 0.0
+    check_snapshot(out / "render.png", summary["render"])
+    header = (out / "contact.csv").read_text().splitlines()[0].split(",")
+    for name in ("trunk", "thigh", "forearm"):
+        assert f"{name}_true_point_x_m" in header and f"{name}_point_x_m" in header
+
+
+@pytest.mark.slow
+def test_a_push_during_the_lift_is_found_and_the_untouched_lift_is_not(tmp_path):
+    """Issue 15: a contact during motion; the contact-free lift detects nothing."""
+    out = tmp_path / "lift"
+    assert main(["contact", "examples/contact_lift_push.yaml", "--out", str(out), "--quiet"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["motion"] == "lift" and not summary["fell"]
+    # Measured: 15 ms, 1.0 N, 99 %, 4.5 mm, no false detection.
+    assert summary["detection_latency_s"] <= 0.02
+    assert summary["force_error_N"] <= 2.0
+    assert summary["link_accuracy"] >= 0.95
+    assert summary["point_error_median_m"] <= 0.01
+    # Before the push and after its release the robot lifts untouched.
+    assert summary["false_positive_s"] == 0.0
+
+
+@pytest.mark.parametrize(
+    ("text", "words"),
+    [
+        (
+            "probe: {link: L_ELBOW_P_S, profile: [{time_s: 0, force_N: 1}]}\n"
+            "probes: [{link: R_ELBOW_P_S, profile: [{time_s: 0, force_N: 1}]}]\n",
+            ["probe or probes"],
+        ),
+        (
+            "probes: [{link: R_ELBOW_P_S, profile: [{time_s: 0, force_N: 1}]},"
+            " {link: L_ELBOW_P_S, profile: [{time_s: 0, force_N: 1}]}]\n",
+            ["names must differ"],
+        ),
+        (
+            "probe: {link: L_ELBOW_P_S, direction_in: link, turn_deg_per_s: 10,"
+            " profile: [{time_s: 0, force_N: 1}]}\n",
+            ["turn_deg_per_s"],
+        ),
+        ("motion: walk\n", ["motion"]),
+        ("estimator: {max_contacts: 9}\n", ["max_contacts"]),
+    ],
+    ids=["probe-and-probes", "same-names", "turning-link-direction", "motion", "max-contacts"],
+)
+def test_a_bad_multi_contact_config_is_one_line(tmp_path, capsys, text, words):
+    config = tmp_path / "bad.yaml"
+    config.write_text(text, encoding="utf-8")
+    out = tmp_path / "never"
+    assert main(["contact", str(config), "--out", str(out)]) == 2
+    assert not out.exists()
+    error = capsys.readouterr().err.strip().splitlines()
+    assert len(error) == 1
+    for word in words:
+        assert word in error[0], error[0]
 
 
 @pytest.mark.slow
@@ -101,6 +182,7 @@ def test_a_seeded_sweep_of_random_pushes_is_estimated_and_reproducible(tmp_path)
     assert main(["contact-sweep", "--count", "4", "--out", str(out), "--quiet"]) == 0
     summary = json.loads((out / "summary.json").read_text())
     assert summary["count"] == 4 and len(summary["contacts"]) == 4
+    assert summary["motion"] == "stand" and summary["contacts_at_once"] == 1
     assert summary["point_error_median_m"] < 0.01
     assert summary["force_error_median_N"] < 1.0
     assert (out / "contacts.csv").read_text().count("\n") == 5
@@ -132,3 +214,59 @@ def test_a_contact_free_stance_under_friction_and_noise_is_never_detected():
     run_scenario(scenario, (monitor,), show_progress=False)
     detected = np.array([e.in_contact for e in monitor.estimates])
     assert detected.size > 700 and not detected.any()
+
+
+@pytest.mark.slow
+def test_a_sweep_of_three_pushes_at_once_during_the_lift_runs_and_repeats(tmp_path):
+    config = tmp_path / "sweep.yaml"
+    config.write_text(
+        "count: 2\ncontacts_at_once: 3\nforce_max_N: 30\nscenario: {motion: lift}\n",
+        encoding="utf-8",
+    )
+    out = tmp_path / "sweep"
+    assert main(["contact-sweep", str(config), "--out", str(out), "--quiet"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["motion"] == "lift" and summary["contacts_at_once"] == 3
+    assert summary["count"] == 6
+    rows = (out / "contacts.csv").read_text().splitlines()
+    assert len(rows) == 7 and rows[1].startswith("0,") and rows[4].startswith("1,")
+    assert summary["link_accuracy"] is not None and summary["point_error_median_m"] is not None
+    again = tmp_path / "again"
+    assert main(["contact-sweep", str(config), "--out", str(again), "--quiet"]) == 0
+    assert json.loads((again / "summary.json").read_text()) == summary
+
+
+def test_a_sweeps_pushes_at_once_are_on_different_limbs(jvrc):
+    from exobench.estimation.contact.contact_point import LinkMeshes
+    from exobench.estimation.contact.multi_contact import candidate_links, contact_limbs
+    from exobench.experiments.contact_sweep import ContactSweepConfig, random_pushes
+
+    meshes = LinkMeshes(jvrc)
+    model = jvrc.pinocchio
+    joints = [
+        int(model.frames[jvrc.frame_id(k)].parentJoint) for k in candidate_links(jvrc, meshes)
+    ]
+    limbs, torso = contact_limbs(jvrc, joints)
+
+    def limb(link: str) -> str:
+        joint = int(model.frames[jvrc.frame_id(link)].parentJoint)
+        return next(
+            (g for g, js in limbs.items() if joint in js), "torso" if joint in torso else ""
+        )
+
+    cases = random_pushes(jvrc, meshes, ContactSweepConfig(count=20, contacts_at_once=3))
+    assert len(cases) == 20
+    for probes in cases:
+        assert len({limb(p.link) for p in probes}) == 3, [p.link for p in probes]
+        assert [p.name for p in probes] == ["probe1", "probe2", "probe3"]
+        starts = [p.profile[1].time_s for p in probes]
+        assert starts == sorted(starts) and len(set(starts)) == 3
+
+
+def test_the_three_pushes_example_is_the_benchs_scenario():
+    from exobench.experiments.contact_run import THREE_PUSHES, ContactScenarioConfig
+    from exobench.io.config_file import load_config
+
+    config = load_config(ContactScenarioConfig, Path("examples/contact_three_pushes.yaml"))
+    assert config.probes == THREE_PUSHES
+    assert config.estimator.max_contacts == 3 and config.duration_s == 3.8

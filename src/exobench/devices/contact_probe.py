@@ -12,12 +12,12 @@ from __future__ import annotations
 
 import itertools
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import mujoco
 import numpy as np
 from numpy.typing import NDArray
-from pydantic import Field, field_validator
+from pydantic import Field, field_validator, model_validator
 
 from exobench.devices.generalized_force import to_pinocchio_generalized
 from exobench.io.config_file import StrictConfig
@@ -49,9 +49,12 @@ class ContactProbeConfig(StrictConfig):
         name: Its name (in the truth's columns).
         link: The link it touches (a URDF link, or a frame role such as ``trunk``).
         point_in_link_m: Where, in the link's frame [m].
-        direction: The force's direction in world axes at ``t = 0`` (normalized; towards the
-            robot for a push, away for a pull).
-        turn_deg_per_s: Rate at which the direction turns about the world's vertical [°/s].
+        direction: The force's direction at ``t = 0`` (normalized; towards the robot for a
+            push, away for a pull), in world axes or the link's (``direction_in``).
+        direction_in: ``world``: the direction stays fixed in the world (the thesis's pulls);
+            ``link``: it moves with the link (a push that stays a push while the robot moves).
+        turn_deg_per_s: Rate at which the direction turns about the world's vertical [°/s]
+            (``direction_in: world`` only).
         profile: The force's magnitude over time (linear between points, constant beyond).
     """
 
@@ -59,6 +62,7 @@ class ContactProbeConfig(StrictConfig):
     link: str
     point_in_link_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
     direction: tuple[float, float, float] = (1.0, 0.0, 0.0)
+    direction_in: Literal["world", "link"] = "world"
     turn_deg_per_s: float = 0.0
     profile: tuple[ForcePoint, ...] = Field(min_length=1)
 
@@ -68,6 +72,12 @@ class ContactProbeConfig(StrictConfig):
         if math.hypot(*value) < 1e-9:
             raise ValueError("a direction needs a non-zero length")
         return value
+
+    @model_validator(mode="after")
+    def _turn_in_world(self) -> ContactProbeConfig:
+        if self.direction_in == "link" and self.turn_deg_per_s != 0.0:
+            raise ValueError("turn_deg_per_s turns a direction fixed in the world, not the link's")
+        return self
 
     @field_validator("profile")
     @classmethod
@@ -91,6 +101,8 @@ class ContactProbe(SimulatedDevice):
     def __init__(self, robot: RobotModel, config: ContactProbeConfig) -> None:
         super().__init__(robot)
         self.config = config
+        # Several probes at once: each one's truth columns carry its own name.
+        self.name = config.name
         # A URDF link by name, else a frame role of the robot description ("trunk").
         self.link: str = (
             config.link
@@ -115,9 +127,19 @@ class ContactProbe(SimulatedDevice):
         """Values of `state_columns`."""
         return np.concatenate([self.force_N, self.point_m])
 
-    def force_at(self, time_s: float) -> FloatArray:
-        """The force at ``time_s``, world axes [N]."""
+    def force_at(self, time_s: float, rotation: FloatArray | None = None) -> FloatArray:
+        """The force at ``time_s``, world axes [N].
+
+        Args:
+            time_s: The time [s].
+            rotation: The link's orientation (world from link), for a direction in its frame.
+        """
         magnitude = float(np.interp(time_s, self.times, self.magnitudes))
+        if self.config.direction_in == "link":
+            if rotation is None:
+                raise ValueError("a direction in the link's frame needs the link's orientation")
+            moved: FloatArray = magnitude * (rotation @ self.direction)
+            return moved
         angle = math.radians(self.config.turn_deg_per_s) * max(time_s, 0.0)
         c, s = math.cos(angle), math.sin(angle)
         d = self.direction
@@ -140,10 +162,9 @@ class ContactProbe(SimulatedDevice):
 
     def step(self, data: mujoco.MjData, dt_s: float) -> None:
         """Apply the force at the point for one physics step."""
-        self.force_N = self.force_at(float(data.time))
-        self.point_m = (
-            data.xpos[self.body] + data.xmat[self.body].reshape(3, 3) @ self.point_in_link
-        )
+        rotation = data.xmat[self.body].reshape(3, 3)
+        self.force_N = self.force_at(float(data.time), rotation)
+        self.point_m = data.xpos[self.body] + rotation @ self.point_in_link
         self._qfrc[:] = 0.0
         mujoco.mj_applyFT(
             self.scene.model, data, self.force_N, np.zeros(3), self.point_m, self.body, self._qfrc

@@ -22,6 +22,8 @@ class ContactMonitor(Recorder):
         self.estimates: list[ContactEstimate] = []
         self.residuals: list[np.ndarray] = []
         self.readings: list[Sensors] = []
+        self.postures: list[np.ndarray] = []
+        """The simulator's ``qpos`` per reading, where the run keeps them (for rendering)."""
 
     def start(self, sensors: Sensors, controller: Controller) -> None:
         """Start from the first reading."""

@@ -1,4 +1,4 @@
-"""The contact scenario's figures: the force over time, and where the contact is."""
+"""The contact scenario's figures: the force over time, and where the contacts are."""
 
 from __future__ import annotations
 
@@ -9,19 +9,27 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from exobench.estimation.contact.contact_estimator import ContactEstimate
+from exobench.experiments.contact_run import ProbeTruth, match_contacts
 from exobench.robot.model import RobotModel
 
 FloatArray = NDArray[np.float64]
+
+LINE_REACH_M = 0.25
+"""Half-length of a drawn line of action [m]."""
 
 
 def plot_contact_force(
     path: Path,
     times: FloatArray,
     estimates: list[ContactEstimate],
-    true_force: FloatArray,
-    link: str,
+    truths: list[ProbeTruth],
+    on_N: float,
 ) -> None:
-    """Estimated against true force, per axis and in norm, the detected time shaded."""
+    """The estimated forces against the truth, the detected time shaded.
+
+    Per axis the base rows' force against the probes' sum; per probe its force's norm against
+    the estimated contact paired with it.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -29,12 +37,20 @@ def plot_contact_force(
 
     estimated = np.array([e.force_N for e in estimates])
     detected = np.array([e.in_contact for e in estimates])
-    fig, axes = plt.subplots(4, 1, figsize=(9, 8), sharex=True)
-    series = [*(("x", estimated[:, k], true_force[:, k]) for k in range(3))]
-    series.append(("norm", np.linalg.norm(estimated, axis=1), np.linalg.norm(true_force, axis=1)))
-    for ax, (label, est, truth) in zip(axes, series, strict=True):
-        ax.plot(times, truth, "k-", lw=2, alpha=0.5, label="truth (the probe)")
-        ax.plot(times, est, "C0-", lw=1, label="estimated (base rows)")
+    total = np.sum([t.force_N for t in truths], axis=0)
+    fig, axes = plt.subplots(3 + len(truths), 1, figsize=(9, 2.0 * (3 + len(truths))), sharex=True)
+    rows = [(f"F{'xyz'[k]} [N]", estimated[:, k], total[:, k], "base rows") for k in range(3)]
+    for i, truth in enumerate(truths):
+        paired = np.full(len(estimates), np.nan)
+        for k, estimate in enumerate(estimates):
+            c = match_contacts(estimate, truths, k, on_N).get(i)
+            if c is not None:
+                paired[k] = float(np.linalg.norm(estimate.contacts[c].force_N))
+        label = f"|F| {truth.name} [N]"
+        rows.append((label, paired, np.linalg.norm(truth.force_N, axis=1), f"on {truth.link}"))
+    for ax, (label, est, true, what) in zip(axes, rows, strict=True):
+        ax.plot(times, true, "k-", lw=2, alpha=0.5, label="truth (the probes)")
+        ax.plot(times, est, "C0-", lw=1, label=f"estimated ({what})")
         ax.fill_between(
             times,
             0,
@@ -45,13 +61,14 @@ def plot_contact_force(
             alpha=0.15,
             label="contact detected",
         )
-        ax.set_ylabel(f"F {label} [N]" if label == "norm" else f"F{label} [N]")
+        ax.set_ylabel(label)
+        ax.legend(fontsize=7, loc="upper left")
         ax.grid(alpha=0.3)
-    axes[1].set_ylabel("Fy [N]")
-    axes[2].set_ylabel("Fz [N]")
-    axes[0].legend(fontsize=8, loc="upper left")
     axes[-1].set_xlabel("time [s]")
-    axes[0].set_title(f"Contact force on {link}: estimated from the robot's sensors, and the truth")
+    names = ", ".join(t.link for t in truths)
+    axes[0].set_title(
+        f"Contact force on {names}: estimated from the robot's sensors, and the truth"
+    )
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
@@ -61,57 +78,54 @@ def plot_contact_where(
     path: Path,
     robot: RobotModel,
     estimates: list[ContactEstimate],
-    true_force: FloatArray,
-    true_point: FloatArray,
+    truths: list[ProbeTruth],
+    k: int | None,
 ) -> None:
-    """The robot seen from the side and the front at mid-contact, true and estimated contacts."""
+    """The robot seen from the side and the front, the true and estimated contacts drawn.
+
+    At reading ``k`` (`busiest_reading`); each contact with its line of action.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    located = [k for k, e in enumerate(estimates) if e.in_contact and e.line is not None]
     fig, axes = plt.subplots(1, 2, figsize=(10, 6))
-    if not located:
+    if k is None:
         for ax in axes:
-            ax.text(0.5, 0.5, "no contact was detected", ha="center", transform=ax.transAxes)
+            ax.text(0.5, 0.5, "no contact was located", ha="center", transform=ax.transAxes)
         fig.savefig(path, dpi=100)
         plt.close(fig)
         return
-    k = located[len(located) // 2]
     estimate = estimates[k]
     model, data = robot.pinocchio, robot.create_data()
     pin.forwardKinematics(model, data, estimate.q)
     origins = np.array([data.oMi[j].translation for j in range(1, model.njoints)])
     parents = [int(model.parents[j]) for j in range(1, model.njoints)]
-    reach = 0.25
-    line = estimate.line
-    assert line is not None
-    truth_direction = true_force[k] / max(float(np.linalg.norm(true_force[k])), 1e-9)
+
+    def segment(point: FloatArray, force: FloatArray) -> FloatArray:
+        direction = force / max(float(np.linalg.norm(force)), 1e-9)
+        return np.array([point - LINE_REACH_M * direction, point + LINE_REACH_M * direction])
+
     for ax, (a, b, name) in zip(axes, ((0, 2, "side (x–z)"), (1, 2, "front (y–z)")), strict=True):
         for j, parent in enumerate(parents, start=1):
             if parent > 0:
                 start, end = data.oMi[parent].translation, data.oMi[j].translation
                 ax.plot([start[a], end[a]], [start[b], end[b]], "-", color="0.6", lw=2)
         ax.plot(origins[:, a], origins[:, b], ".", color="0.4", ms=3)
-        ends = np.array(
-            [true_point[k] - reach * truth_direction, true_point[k] + reach * truth_direction]
-        )
-        ax.plot(ends[:, a], ends[:, b], "k--", lw=1.5, label="true line of action")
-        ax.plot(true_point[k][a], true_point[k][b], "ko", ms=8, label="true point")
-        nearest = (
-            line.point_m + np.dot(true_point[k] - line.point_m, line.direction) * line.direction
-        )
-        ends = np.array([nearest - reach * line.direction, nearest + reach * line.direction])
-        ax.plot(ends[:, a], ends[:, b], "C3-", lw=1.5, label="estimated line of action")
-        if estimate.point is not None:
+        for n, truth in enumerate(truths):
+            if not np.any(truth.force_N[k]):
+                continue
+            ends = segment(truth.point_m[k], truth.force_N[k])
+            ax.plot(ends[:, a], ends[:, b], "k--", lw=1.5, label="true line" if n == 0 else None)
+            ax.plot(*truth.point_m[k][[a, b]], "ko", ms=8, label="true point" if n == 0 else None)
+        for n, contact in enumerate(estimate.contacts):
+            ends = segment(contact.point_m, contact.force_N)
             ax.plot(
-                estimate.point.point_m[a],
-                estimate.point.point_m[b],
-                "C3x",
-                ms=10,
-                mew=2,
-                label=f"estimated point ({estimate.point.link})",
+                ends[:, a], ends[:, b], "C3-", lw=1.5, label="estimated line" if n == 0 else None
+            )
+            ax.plot(
+                *contact.point_m[[a, b]], "C3x", ms=10, mew=2, label=f"estimated ({contact.link})"
             )
         centre = float(np.mean(origins[:, a]))
         ax.set_xlim(centre - 0.6, centre + 0.6)

@@ -12,14 +12,18 @@ contact point's error.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
-from pydantic import Field, field_validator
+from pydantic import Field, field_validator, model_validator
+from scipy.optimize import linear_sum_assignment
 
+from exobench.control.servo import TrajectoryPlaybackController
 from exobench.devices.contact_probe import ContactProbe, ContactProbeConfig, ForcePoint
 from exobench.errors import InvalidParameterError, format_choices
 from exobench.estimation.contact.contact_estimator import (
@@ -30,10 +34,13 @@ from exobench.estimation.contact.contact_estimator import (
 from exobench.estimation.contact.contact_link import calibrate_joint_thresholds
 from exobench.estimation.contact.contact_point import LinkMeshes
 from exobench.experiments.contact_monitor import ContactMonitor
+from exobench.experiments.posture_recorder import PostureRecorder, every
+from exobench.experiments.run_figures import SnapshotFigures
 from exobench.experiments.scenario import FixedPlan, Scenario, hold_posture, run_scenario
 from exobench.io.config_file import StrictConfig
 from exobench.io.run_directory import run_directory, write_json, write_resolved_config
 from exobench.io.timeseries import write_timeseries_csv
+from exobench.motion.lift import LiftMotionConfig, lift_trajectory
 from exobench.robot.model import RobotModel
 from exobench.robot.robot_config import RobotConfig
 from exobench.robot.standing_posture import solve_standing_posture
@@ -57,28 +64,100 @@ THESIS_ELBOW_PULL = ContactProbeConfig(
 """The thesis's case: 25 N on the left elbow in a fixed direction, held 1.4 s."""
 
 
+def _held(start_s: float, full_s: float, force_N: float) -> tuple[ForcePoint, ...]:
+    """A push ramped up from ``start_s`` to ``full_s``, held to 3.0 s, released by 3.1 s."""
+    return (
+        ForcePoint(time_s=0.0, force_N=0.0),
+        ForcePoint(time_s=start_s, force_N=0.0),
+        ForcePoint(time_s=full_s, force_N=force_N),
+        ForcePoint(time_s=3.0, force_N=force_N),
+        ForcePoint(time_s=3.1, force_N=0.0),
+    )
+
+
+THREE_PUSHES = (
+    ContactProbeConfig(
+        name="trunk",
+        link="WAIST_R_S",
+        point_in_link_m=(-0.0761, 0.0, 0.22),
+        direction=(0.994, 0.0, 0.107),
+        direction_in="link",
+        profile=_held(1.0, 1.1, 20.0),
+    ),
+    ContactProbeConfig(
+        name="thigh",
+        link="L_HIP_Y_S",
+        point_in_link_m=(0.0692, 0.0, -0.15),
+        direction=(-0.972, 0.0, -0.234),
+        direction_in="link",
+        profile=_held(1.3, 1.4, 25.0),
+    ),
+    ContactProbeConfig(
+        name="forearm",
+        link="R_ELBOW_P_S",
+        point_in_link_m=(0.0, -0.041, -0.1),
+        direction=(0.0, 1.0, 0.0),
+        direction_in="link",
+        profile=_held(1.6, 1.7, 15.0),
+    ),
+)
+"""Three pushes at once (`examples/contact_three_pushes.yaml`): the back of the trunk, the front
+of the left thigh and the outer right forearm, 0.3 s apart, held together."""
+
+
 class ContactScenarioConfig(StrictConfig):
     """A contact scenario.
 
     Attributes:
         duration_s: Length of the probed run [s].
-        calibration_s: Length of the contact-free run the thresholds come from [s].
-        probe: What touches the robot (one probe: several at once are not estimated yet).
+        calibration_s: Length of the contact-free run the thresholds come from [s] (standing;
+            a lift's contact-free run is the whole motion, ``duration_s``).
+        motion: What the robot does meanwhile: ``stand`` in its posture, or ``lift``: the
+            built-in lift played back by the servos from the bent posture, from ``lift_start_s``
+            (no device: the contacts are the probes').
+        lift_start_s: When the lift starts [s].
+        probe: What touches the robot (one probe).
+        probes: Several probes at once (instead of ``probe``); the estimator's
+            ``max_contacts`` tells them apart.
         friction_from_calibration: Sweep the joints on a stand first (`exobench calibrate`)
             and raise each joint's threshold to its identified Coulomb friction plus the
             floor; the joints the sweep leaves alone (the fingers) take the largest identified.
         estimator: The estimator's settings.
         robot: The robot.
         sim: The simulated world (friction, noise, sensing).
+        render: Render the robot with the true and estimated contacts (``render.png``).
     """
 
     duration_s: float = Field(default=3.5, gt=0.0, le=600.0)
     calibration_s: float = Field(default=1.5, ge=0.5, le=60.0)
+    motion: Literal["stand", "lift"] = "stand"
+    lift_start_s: float = Field(default=0.5, ge=0.0, le=60.0)
     probe: ContactProbeConfig = THESIS_ELBOW_PULL
+    probes: tuple[ContactProbeConfig, ...] = ()
     friction_from_calibration: bool = False
     estimator: ContactEstimatorConfig = ContactEstimatorConfig(kind="pull")
     robot: RobotConfig = RobotConfig()
     sim: SimConfig = SimConfig()
+    render: bool = True
+
+    @model_validator(mode="after")
+    def _one_way_to_say_the_probes(self) -> ContactScenarioConfig:
+        if self.probes and "probe" in self.model_fields_set:
+            raise ValueError("give either probe or probes, not both")
+        names = [p.name for p in self.all_probes]
+        if len(set(names)) < len(names):
+            raise ValueError(f"probe names must differ: {names}")
+        return self
+
+    @property
+    def all_probes(self) -> tuple[ContactProbeConfig, ...]:
+        """The probes of the run: ``probes``, or the one ``probe``."""
+        return self.probes or (self.probe,)
+
+    @property
+    def contact_free_s(self) -> float:
+        """Length of the contact-free run [s]: a lift's covers the whole motion."""
+        return self.duration_s if self.motion == "lift" else self.calibration_s
 
     @field_validator("estimator")
     @classmethod
@@ -94,49 +173,138 @@ def _standing(robot: RobotModel) -> FixedPlan:
     return hold_posture(solve_standing_posture(robot))
 
 
+def _lifting(start_s: float) -> Callable[[RobotModel], FixedPlan]:
+    """The built-in lift played back by the servos from the bent posture, from ``start_s``."""
+
+    def plan(robot: RobotModel) -> FixedPlan:
+        motion = LiftMotionConfig()
+        bent = motion.bent.solve(robot)
+        playback = TrajectoryPlaybackController(
+            lift_trajectory(robot, motion), robot.joint_names, bent.joint_positions, start_s
+        )
+        return FixedPlan(bent.q, playback)
+
+    return plan
+
+
 def _monitored_run(
     config: ContactScenarioConfig,
     believed: RobotModel,
     duration_s: float,
-    probe: ContactProbeConfig | None,
+    probes: tuple[ContactProbeConfig, ...],
     thresholds: FloatArray,
     meshes: LinkMeshes | None,
     show_progress: bool,
     label: str,
 ) -> tuple[Any, ContactMonitor]:
-    base = Scenario.assemble(config.robot, config.sim, 0.0, None, duration_s, _standing)
-    devices = (ContactProbe(base.robot, probe),) if probe is not None else ()
+    plan = _standing if config.motion == "stand" else _lifting(config.lift_start_s)
+    base = Scenario.assemble(config.robot, config.sim, 0.0, None, duration_s, plan)
+    devices = tuple(ContactProbe(base.robot, probe) for probe in probes)
     scenario = Scenario(base.robot, base.sim, base.plan, duration_s, devices)
     # The estimator knows the robot as the controller does (the model error off the world's).
     estimator = ContactEstimator(believed, thresholds, config.estimator, meshes)
     monitor = ContactMonitor(estimator)
-    run = run_scenario(scenario, (monitor,), label=label, show_progress=show_progress)
+    plant = scenario.build_plant()
+    # The simulator's configuration every period, for the render of the contacts.
+    postures = PostureRecorder(plant, every(1))
+    run = run_scenario(
+        scenario, (monitor, postures), plant=plant, label=label, show_progress=show_progress
+    )
+    monitor.postures = [p.qpos for p in postures.postures]
     return run, monitor
 
 
 def contact_truth(run: Any, name: str, times: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """The probe's true force [N] and point [m] (world) at ``times``."""
+    """Probe ``name``'s true force [N] and point [m] (world) at ``times``."""
     truth = run.device_truth
     columns = list(run.device_columns)
     rows = np.clip(np.searchsorted(truth[:, 0], times), 0, truth.shape[0] - 1)
-    force = np.array([columns.index(f"{name}_f{a}_N") for a in "xyz"])
-    point = np.array([columns.index(f"{name}_p{a}_m") for a in "xyz"])
+
+    def column(label: str) -> int:
+        # One probe's columns are its own; several carry the probe's name as a prefix too.
+        for candidate in (f"{name}_{label}", f"{name}_{name}_{label}"):
+            if candidate in columns:
+                return columns.index(candidate)
+        raise KeyError(f"no truth column {name}_{label}")
+
+    force = np.array([column(f"f{a}_N") for a in "xyz"])
+    point = np.array([column(f"p{a}_m") for a in "xyz"])
     return truth[np.ix_(rows, force)], truth[np.ix_(rows, point)]
+
+
+@dataclass(frozen=True)
+class ProbeTruth:
+    """One probe's truth at the estimator's readings.
+
+    Attributes:
+        name: The probe's name.
+        link: The link it touches.
+        force_N: Its force, world axes (readings x 3) [N].
+        point_m: Where it acts, the estimator's world (readings x 3) [m].
+    """
+
+    name: str
+    link: str
+    force_N: FloatArray
+    point_m: FloatArray
+
+
+def match_contacts(
+    estimate: ContactEstimate, truths: list[ProbeTruth], k: int, on_N: float
+) -> dict[int, int]:
+    """Which estimated contact stands for which touching probe at reading ``k``.
+
+    The probes pressing harder than ``on_N`` and the estimate's contacts are paired by the
+    least total distance between their points (Hungarian assignment).
+
+    Returns:
+        Probe index to contact index.
+    """
+    touching = [i for i, t in enumerate(truths) if np.linalg.norm(t.force_N[k]) > on_N]
+    if not touching or not estimate.contacts:
+        return {}
+    distance = np.array(
+        [
+            [np.linalg.norm(c.point_m - truths[i].point_m[k]) for c in estimate.contacts]
+            for i in touching
+        ]
+    )
+    rows, cols = linear_sum_assignment(distance)
+    return {touching[r]: int(c) for r, c in zip(rows, cols, strict=True)}
+
+
+def busiest_reading(
+    estimates: list[ContactEstimate], truths: list[ProbeTruth], on_N: float
+) -> int | None:
+    """The reading to picture (None: no contact was located).
+
+    Mid-way through the time the most probes press while contacts are located.
+    """
+    pressing = np.sum([np.linalg.norm(t.force_N, axis=1) > on_N for t in truths], axis=0)
+    located = [k for k, e in enumerate(estimates) if e.in_contact and e.contacts]
+    if not located:
+        return None
+    most = max(int(pressing[k]) for k in located)
+    chosen = [k for k in located if pressing[k] == most]
+    return chosen[len(chosen) // 2]
 
 
 def contact_figures(
     config: ContactScenarioConfig,
     robot: RobotModel,
-    probe_link: str,
+    truths: list[ProbeTruth],
     estimates: list[ContactEstimate],
-    true_force: FloatArray,
-    true_point: FloatArray,
-    world_offset: FloatArray,
 ) -> dict[str, Any]:
-    """The scenario's figures against the truth (`summary.json`'s)."""
+    """The scenario's figures against the truth (`summary.json`'s).
+
+    Detection is judged on the sum of the probes' forces (what the base rows feel); the link,
+    the point and the force of each probe against the estimated contact paired with it
+    (`match_contacts`).
+    """
     times = np.array([e.time_s for e in estimates])
     detected = np.array([e.in_contact for e in estimates])
-    magnitude = np.linalg.norm(true_force, axis=1)
+    total = np.sum([t.force_N for t in truths], axis=0)
+    magnitude = np.linalg.norm(total, axis=1)
     on, off = config.estimator.detector.on_N, config.estimator.detector.off_N
     touching = magnitude > on
     period = float(np.median(np.diff(times))) if times.size > 1 else 0.0
@@ -161,51 +329,64 @@ def contact_figures(
         end = int(pressed[-1])
         off_after = np.flatnonzero(~detected[end:])
         release = float(times[end + off_after[0]] - times[end]) if off_after.size else None
-    both = touching & detected
-    estimated = np.array([e.force_N for e in estimates])
-    force_error = np.linalg.norm(estimated - true_force, axis=1)
-    links = [e.link for e in estimates]
     # Links are compared as bodies: frames on one joint (a link and its sensor frames) are one.
     model = robot.pinocchio
 
-    def body_of(link: str | None) -> int | None:
-        return None if link is None else int(model.frames[robot.frame_id(link)].parentJoint)
+    def body_of(link: str) -> int:
+        return int(model.frames[robot.frame_id(link)].parentJoint)
 
-    right = [body_of(links[k]) == body_of(probe_link) for k in np.flatnonzero(touching)]
-    located = [(k, estimates[k].line, estimates[k].point) for k in np.flatnonzero(both)]
-    point_errors = np.array(
-        [
-            np.linalg.norm(point.point_m - (true_point[k] - world_offset))
-            for k, _, point in located
-            if point is not None
-        ]
-    )
-    line_errors = np.array(
-        [
-            line.distance_to(true_point[k] - world_offset)
-            for k, line, _ in located
-            if line is not None
-        ]
-    )
-    found = sorted({link for link in links if link is not None})
+    right: list[list[bool]] = [[] for _ in truths]
+    point_errors: list[list[float]] = [[] for _ in truths]
+    force_errors: list[list[float]] = [[] for _ in truths]
+    line_errors: list[float] = []
+    found: list[set[str]] = [set() for _ in truths]
+    for k, estimate in enumerate(estimates):
+        pairs = match_contacts(estimate, truths, k, on) if estimate.in_contact else {}
+        for i, truth in enumerate(truths):
+            if np.linalg.norm(truth.force_N[k]) <= on:
+                continue
+            c = pairs.get(i)
+            contact = estimate.contacts[c] if c is not None else None
+            right[i].append(contact is not None and body_of(contact.link) == body_of(truth.link))
+            if contact is None:
+                continue
+            found[i].add(contact.link)
+            point_errors[i].append(float(np.linalg.norm(contact.point_m - truth.point_m[k])))
+            force_errors[i].append(float(np.linalg.norm(contact.force_N - truth.force_N[k])))
+            if estimate.line is not None and len(truths) == 1:
+                line_errors.append(estimate.line.distance_to(truth.point_m[k]))
+
+    def median(values: list[float]) -> float | None:
+        return float(np.median(values)) if values else None
+
+    every_right = [r for rs in right for r in rs]
+    every_point = [e for es in point_errors for e in es]
+    every_force = [e for es in force_errors for e in es]
+    both = touching & detected
     return {
         "detection_latency_s": latency,
         "false_positive_s": false_s,
         "release_latency_s": release,
         "missed_s": float(np.sum(touching & ~detected) * period),
-        "force_error_N": float(np.median(force_error[both])) if both.any() else None,
-        "force_error_max_N": float(np.max(force_error[both])) if both.any() else None,
-        "link_accuracy": float(np.mean(right)) if right else None,
-        "line_distance_median_m": float(np.median(line_errors)) if line_errors.size else None,
-        "point_error_median_m": float(np.median(point_errors)) if point_errors.size else None,
-        "point_found_share": float(len(point_errors) / both.sum()) if both.any() else None,
+        "force_error_N": median(every_force),
+        "force_error_max_N": float(max(every_force)) if every_force else None,
+        "link_accuracy": float(np.mean(every_right)) if every_right else None,
+        "line_distance_median_m": median(line_errors),
+        "point_error_median_m": median(every_point),
+        "point_found_share": float(len(every_point) / max(len(every_right), 1))
+        if both.any()
+        else None,
         "contacts": [
             {
-                "probe": config.probe.name,
-                "truth_link": probe_link,
-                "links_found": found,
-                "force_peak_N": float(magnitude.max()),
+                "probe": truth.name,
+                "truth_link": truth.link,
+                "links_found": sorted(found[i]),
+                "link_accuracy": float(np.mean(right[i])) if right[i] else None,
+                "point_error_median_m": median(point_errors[i]),
+                "force_error_N": median(force_errors[i]),
+                "force_peak_N": float(np.linalg.norm(truth.force_N, axis=1).max()),
             }
+            for i, truth in enumerate(truths)
         ],
     }
 
@@ -275,12 +456,14 @@ def contact_thresholds(
             hint="set sim.fixed_base to false",
         )
     robot = config.robot.load_believed(False, 0.0)
-    check_probe_point(robot, config.probe, LinkMeshes(robot))
+    meshes = LinkMeshes(robot)
+    for probe in config.all_probes:
+        check_probe_point(robot, probe, meshes)
     _, calibration = _monitored_run(
         config,
         robot,
-        config.calibration_s,
-        None,
+        config.contact_free_s,
+        (),
         np.full(robot.n_joints, np.inf),
         None,
         show_progress,
@@ -308,25 +491,65 @@ def probed_run(
 ) -> tuple[Any, ContactMonitor]:
     """The robot standing with ``config.probe`` on it, the estimator on every reading."""
     return _monitored_run(
-        config, robot, config.duration_s, config.probe, thresholds, meshes, show_progress, "contact"
+        config,
+        robot,
+        config.duration_s,
+        config.all_probes,
+        thresholds,
+        meshes,
+        show_progress,
+        "contact",
     )
 
 
 def probed_figures(
     config: ContactScenarioConfig, robot: RobotModel, run: Any, monitor: ContactMonitor
-) -> tuple[dict[str, Any], FloatArray, FloatArray, FloatArray]:
-    """A probed run's figures, the probe's true force and point, and the worlds' offset."""
+) -> tuple[dict[str, Any], list[ProbeTruth]]:
+    """A probed run's figures, and each probe's truth in the estimator's world."""
     estimates = monitor.estimates
-    probe = next(d for d in run.plant.scene.devices if isinstance(d, ContactProbe))
     times = np.array([e.time_s for e in estimates])
-    true_force, true_point = contact_truth(run, config.probe.name, times)
     # The estimator's world is set on the floor between the soles, the simulator's elsewhere:
     # the truth is compared in the estimator's.
     world_offset = run.truth[0, 1:4] - estimates[0].q[:3]
-    figures = contact_figures(
-        config, robot, probe.link, estimates, true_force, true_point, world_offset
-    )
-    return figures, true_force, true_point, world_offset
+    probes = [d for d in run.plant.scene.devices if isinstance(d, ContactProbe)]
+    truths = []
+    for probe in probes:
+        force, point = contact_truth(run, probe.config.name, times)
+        truths.append(ProbeTruth(probe.config.name, probe.link, force, point - world_offset))
+    return contact_figures(config, robot, truths, estimates), truths
+
+
+def write_contact_table(
+    path: Path, estimates: list[ContactEstimate], truths: list[ProbeTruth], on_N: float
+) -> None:
+    """Write ``contact.csv``.
+
+    Per reading the base force and the detection; per probe its truth and the estimated
+    contact paired with it (NaN where none is).
+    """
+    times = np.array([e.time_s for e in estimates])
+    columns = ["time_s", *(f"force_{a}_N" for a in "xyz"), "in_contact"]
+    blocks = [
+        times[:, None],
+        np.array([e.force_N for e in estimates]),
+        np.array([e.in_contact for e in estimates], dtype=float)[:, None],
+    ]
+    for i, truth in enumerate(truths):
+        paired = np.full((len(estimates), 6), np.nan)
+        for k, estimate in enumerate(estimates):
+            c = match_contacts(estimate, truths, k, on_N).get(i)
+            if c is not None:
+                contact = estimate.contacts[c]
+                paired[k] = np.concatenate([contact.force_N, contact.point_m])
+        n = truth.name
+        columns += [
+            *(f"{n}_true_force_{a}_N" for a in "xyz"),
+            *(f"{n}_true_point_{a}_m" for a in "xyz"),
+            *(f"{n}_force_{a}_N" for a in "xyz"),
+            *(f"{n}_point_{a}_m" for a in "xyz"),
+        ]
+        blocks += [truth.force_N, truth.point_m, paired]
+    write_timeseries_csv(path, columns, np.column_stack(blocks))
 
 
 def contact_scenario_run(
@@ -355,49 +578,43 @@ def run_contact(
         The content of ``summary.json``.
     """
     from exobench.experiments.contact_plots import plot_contact_force, plot_contact_where
+    from exobench.experiments.contact_render import render_contacts
 
     with run_directory(out, overwrite) as folder:
         robot, thresholds, run, monitor = contact_scenario_run(config, show_progress)
         estimates = monitor.estimates
         times = np.array([e.time_s for e in estimates])
-        figures, true_force, true_point, world_offset = probed_figures(config, robot, run, monitor)
-        link = figures["contacts"][0]["truth_link"]
-        true_point_here = true_point - world_offset  # in the estimator's world
+        on_N = config.estimator.detector.on_N
+        figures, truths = probed_figures(config, robot, run, monitor)
         summary = {
-            "probe": config.probe.name,
-            "link": link,
+            "probe": config.all_probes[0].name,
+            "link": truths[0].link,
+            "motion": config.motion,
             "duration_s": config.duration_s,
             "fell": run.fall().fell,
             **figures,
         }
         write_resolved_config(folder / "config.yaml", config)
-        estimated_point = np.array(
-            [e.point.point_m if e.point is not None else np.full(3, np.nan) for e in estimates]
-        )
-        table = np.column_stack(
-            [
-                times,
-                np.array([e.force_N for e in estimates]),
-                true_force,
-                np.array([e.in_contact for e in estimates], dtype=float),
-                estimated_point,
-                true_point_here,
-            ]
-        )
-        columns = [
-            "time_s",
-            *(f"force_{a}_N" for a in "xyz"),
-            *(f"true_force_{a}_N" for a in "xyz"),
-            "in_contact",
-            *(f"point_{a}_m" for a in "xyz"),
-            *(f"true_point_{a}_m" for a in "xyz"),
-        ]
-        write_timeseries_csv(folder / "contact.csv", columns, table)
+        write_contact_table(folder / "contact.csv", estimates, truths, on_N)
         lines = ["joint,threshold_Nm"] + [
             f"{name},{value:.6g}" for name, value in zip(robot.joint_names, thresholds, strict=True)
         ]
         (folder / "thresholds.csv").write_text("\n".join(lines) + "\n", encoding="utf-8")
+        plot_contact_force(folder / "force.png", times, estimates, truths, on_N)
+        k = busiest_reading(estimates, truths, on_N)
+        plot_contact_where(folder / "where.png", robot, estimates, truths, k)
+        if k is not None and config.render:
+            offset = run.truth[0, 1:4] - estimates[0].q[:3]
+            shot = render_contacts(
+                folder / "render.png",
+                run.plant.scene.spec,
+                monitor.postures[k],
+                estimates[k],
+                truths,
+                k,
+                offset,
+                on_N,
+            )
+            summary["render"] = SnapshotFigures.of(shot).as_json()
         write_json(folder / "summary.json", summary)
-        plot_contact_force(folder / "force.png", times, estimates, true_force, link)
-        plot_contact_where(folder / "where.png", robot, estimates, true_force, true_point_here)
     return summary

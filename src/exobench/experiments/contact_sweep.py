@@ -1,11 +1,14 @@
-"""`exobench contact-sweep`: seeded random single contacts over the robot's links, each estimated.
+"""`exobench contact-sweep`: seeded random contacts over the robot's links, each estimated.
 
 Each contact is a push into a random point of a random link's surface (a point drawn on the
 link's visual mesh, uniformly by area), within 30° of the surface's inward normal (a friction
-cone), of a random strength, on the standing robot. The link search's thresholds come from one
-contact-free run; every contact is then an `exobench contact` scenario of its own, and its
-figures against the truth are collected: the share of the contact time the link is right, the
-point's and the force's errors, the detection's latency.
+cone, the direction held in the link's frame), of a random strength, on the standing robot or
+during the lift. With ``contacts_at_once`` above one, each case is that many pushes on different
+limbs (the torso counts as one), arriving ``stagger_s`` apart and held together. The link
+search's thresholds come from one contact-free run (of the same motion); every case is then an
+`exobench contact` scenario of its own, and each contact's figures against the truth are
+collected: the share of the contact time the link is right, the point's and the force's
+errors, the detection's latency.
 """
 
 from __future__ import annotations
@@ -15,15 +18,15 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pinocchio as pin
 import trimesh
 from pydantic import Field, model_validator
 
 from exobench.devices.contact_probe import ContactProbeConfig, ForcePoint
+from exobench.errors import InvalidParameterError
 from exobench.estimation.contact.contact_detector import ContactDetectorConfig
 from exobench.estimation.contact.contact_estimator import ContactEstimatorConfig
 from exobench.estimation.contact.contact_point import LinkMeshes
-from exobench.experiments.calibration import SWEPT_GROUPS
+from exobench.estimation.contact.multi_contact import candidate_links, contact_limbs
 from exobench.experiments.contact_run import (
     ContactScenarioConfig,
     contact_thresholds,
@@ -34,14 +37,19 @@ from exobench.experiments.progress import progress_bar
 from exobench.io.config_file import MAX_SEED, StrictConfig
 from exobench.io.run_directory import run_directory, write_json, write_resolved_config
 from exobench.robot.model import RobotModel
-from exobench.robot.standing_posture import solve_standing_posture
+
+CONTACT_FIGURES = ("force_error_N", "link_accuracy", "point_error_median_m")
+"""Each contact's own figures in the table."""
 
 
 class ContactSweepConfig(StrictConfig):
-    """Random single contacts.
+    """Random contacts.
 
     Attributes:
-        count: How many contacts.
+        count: How many cases.
+        contacts_at_once: Pushes per case, each on another limb (the estimator's
+            ``max_contacts`` is set to it).
+        stagger_s: Time between one push of a case and the next [s].
         seed: Seed of the draw (the same seed gives the same contacts).
         force_min_N: Weakest contact [N].
         force_max_N: Strongest contact [N].
@@ -50,6 +58,8 @@ class ContactSweepConfig(StrictConfig):
     """
 
     count: int = Field(default=50, ge=1, le=10000)
+    contacts_at_once: int = Field(default=1, ge=1, le=3)
+    stagger_s: float = Field(default=0.3, ge=0.0, le=5.0)
     seed: int = Field(default=0, ge=0, le=MAX_SEED)
     force_min_N: float = Field(default=5.0, gt=0.0)
     force_max_N: float = Field(default=60.0, gt=0.0, le=1000.0)
@@ -68,74 +78,89 @@ class ContactSweepConfig(StrictConfig):
         return self
 
 
-def touchable_links(robot: RobotModel, meshes: LinkMeshes) -> list[str]:
-    """The links that may be pushed, the pelvis first.
+def _random_push(
+    robot: RobotModel, meshes: LinkMeshes, link: str, config: ContactSweepConfig, rng: Any
+) -> tuple[tuple[float, float, float], tuple[float, float, float], float]:
+    """A random push on ``link``: a point of its surface, a direction and a strength.
 
-    Those with a mesh among the calibration's joint groups (legs, waist, arms, neck: the hands'
-    fingers are centimetres), the soles left out (they stand on the floor).
+    The point and the direction (in the cone about the surface's inward normal) are in the
+    link's frame.
     """
-    model = robot.pinocchio
-    groups = robot.description.joint_groups
-    soles = {sole.link for sole in robot.soles.values()}
-    links = []
-    for name in (j for g in SWEPT_GROUPS if g in groups for j in groups[g]):
-        joint = int(model.getJointId(name))
-        link = meshes.link_of(joint)
-        if meshes.joint_mesh(joint) is not None and link not in soles:
-            links.append(link)
-    pelvis = robot.description.frames.get("pelvis")
-    if pelvis and meshes.joint_mesh(1) is not None:
-        links.insert(0, pelvis)
-    return links
+    frame = robot.pinocchio.frames[robot.frame_id(link)]
+    mesh = meshes.joint_mesh(int(frame.parentJoint))
+    assert mesh is not None
+    points, faces = trimesh.sample.sample_surface(mesh, 1, seed=int(rng.integers(2**31)))
+    inward = -np.asarray(mesh.face_normals[faces[0]], dtype=float)
+    # Uniform over the cone's solid angle about the inward normal.
+    tilt = math.acos(1.0 - float(rng.uniform()) * (1.0 - math.cos(math.radians(config.cone_deg))))
+    turn = float(rng.uniform(0.0, 2.0 * math.pi))
+    helper = np.array([1.0, 0.0, 0.0]) if abs(inward[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    u = np.cross(inward, helper)
+    u /= np.linalg.norm(u)
+    w = np.cross(inward, u)
+    local = math.cos(tilt) * inward + math.sin(tilt) * (math.cos(turn) * u + math.sin(turn) * w)
+    # The mesh is in the joint's frame; the probe's point and direction in the link's.
+    point = frame.placement.actInv(points[0])
+    direction = frame.placement.rotation.T @ local
+    force = float(rng.uniform(config.force_min_N, config.force_max_N))
+    return _triple(point), _triple(direction), force
+
+
+def _triple(v: Any) -> tuple[float, float, float]:
+    return float(v[0]), float(v[1]), float(v[2])
 
 
 def random_pushes(
     robot: RobotModel, meshes: LinkMeshes, config: ContactSweepConfig
-) -> list[ContactProbeConfig]:
-    """The sweep's probes: a link, a point, a direction and a strength each, from the seed."""
+) -> list[tuple[ContactProbeConfig, ...]]:
+    """The sweep's cases: ``contacts_at_once`` probes each, on different limbs, from the seed."""
     rng = np.random.default_rng(config.seed)
-    model, data = robot.pinocchio, robot.create_data()
-    # The probes' directions are in world axes at the start: the robot stands in its posture.
-    pin.forwardKinematics(model, data, solve_standing_posture(robot).q)
-    links = touchable_links(robot, meshes)
-    probes = []
+    model = robot.pinocchio
+    links = candidate_links(robot, meshes)
+    joint_of = {link: int(model.frames[robot.frame_id(link)].parentJoint) for link in links}
+    limbs, torso = contact_limbs(robot, list(joint_of.values()))
+
+    def limb(link: str) -> str:
+        joint = joint_of[link]
+        named = (g for g, joints in limbs.items() if joint in joints)
+        return next(named, "torso" if joint in torso else link)
+
+    limb_of = {link: limb(link) for link in links}
+    n = config.contacts_at_once
+    if len(set(limb_of.values())) < n:
+        raise InvalidParameterError(
+            f"contacts_at_once {n}: the robot has {len(set(limb_of.values()))} limbs to push"
+        )
+    hold_end = 1.0 + (n - 1) * config.stagger_s + 1.0
+    cases = []
     for _ in range(config.count):
-        link = links[int(rng.integers(len(links)))]
-        frame = model.frames[robot.frame_id(link)]
-        joint = int(frame.parentJoint)
-        mesh = meshes.joint_mesh(joint)
-        assert mesh is not None
-        points, faces = trimesh.sample.sample_surface(mesh, 1, seed=int(rng.integers(2**31)))
-        inward = -np.asarray(mesh.face_normals[faces[0]], dtype=float)
-        # Uniform over the cone's solid angle about the inward normal.
-        tilt = math.acos(
-            1.0 - float(rng.uniform()) * (1.0 - math.cos(math.radians(config.cone_deg)))
-        )
-        turn = float(rng.uniform(0.0, 2.0 * math.pi))
-        helper = np.array([1.0, 0.0, 0.0]) if abs(inward[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-        u = np.cross(inward, helper)
-        u /= np.linalg.norm(u)
-        w = np.cross(inward, u)
-        local = math.cos(tilt) * inward + math.sin(tilt) * (math.cos(turn) * u + math.sin(turn) * w)
-        direction = data.oMi[joint].rotation @ local
-        force = float(rng.uniform(config.force_min_N, config.force_max_N))
-        point = frame.placement.actInv(points[0])
-        probes.append(
-            ContactProbeConfig(
-                name="probe",
-                link=link,
-                point_in_link_m=(float(point[0]), float(point[1]), float(point[2])),
-                direction=(float(direction[0]), float(direction[1]), float(direction[2])),
-                profile=(
-                    ForcePoint(time_s=0.0, force_N=0.0),
-                    ForcePoint(time_s=1.0, force_N=0.0),
-                    ForcePoint(time_s=1.1, force_N=force),
-                    ForcePoint(time_s=2.0, force_N=force),
-                    ForcePoint(time_s=2.1, force_N=0.0),
-                ),
+        chosen: list[str] = []
+        while len(chosen) < n:
+            link = links[int(rng.integers(len(links)))]
+            if all(limb_of[link] != limb_of[c] for c in chosen):
+                chosen.append(link)
+        probes = []
+        for k, link in enumerate(chosen):
+            point, direction, force = _random_push(robot, meshes, link, config, rng)
+            start = 1.0 + k * config.stagger_s
+            probes.append(
+                ContactProbeConfig(
+                    name="probe" if n == 1 else f"probe{k + 1}",
+                    link=link,
+                    point_in_link_m=point,
+                    direction=direction,
+                    direction_in="link",
+                    profile=(
+                        ForcePoint(time_s=0.0, force_N=0.0),
+                        ForcePoint(time_s=start, force_N=0.0),
+                        ForcePoint(time_s=start + 0.1, force_N=force),
+                        ForcePoint(time_s=hold_end, force_N=force),
+                        ForcePoint(time_s=hold_end + 0.1, force_N=0.0),
+                    ),
+                )
             )
-        )
-    return probes
+        cases.append(tuple(probes))
+    return cases
 
 
 def run_contact_sweep(
@@ -150,26 +175,34 @@ def run_contact_sweep(
     Returns:
         The content of ``summary.json``.
     """
-    scenario = config.scenario.model_copy(
-        update={"estimator": config.scenario.estimator.model_copy(update={"kind": "push"})}
+    estimator = config.scenario.estimator.model_copy(
+        update={"kind": "push", "max_contacts": config.contacts_at_once}
     )
+    longest = 2.6 + (config.contacts_at_once - 1) * config.stagger_s
+    duration = max(config.scenario.duration_s, longest)
+    scenario = config.scenario.model_copy(update={"estimator": estimator, "duration_s": duration})
     with run_directory(out, overwrite) as folder:
         robot, thresholds = contact_thresholds(scenario, show_progress)
         meshes = LinkMeshes(robot)
-        probes = random_pushes(robot, meshes, config)
-        rows = []
-        with progress_bar("contacts", len(probes), show_progress) as advance:
-            for probe in probes:
-                case = scenario.model_copy(update={"probe": probe})
+        cases = random_pushes(robot, meshes, config)
+        rows: list[dict[str, Any]] = []
+        with progress_bar("cases", len(cases), show_progress) as advance:
+            for probes in cases:
+                case = scenario.model_copy(update={"probes": probes})
                 run, monitor = probed_run(case, robot, thresholds, meshes)
-                figures, _, _, _ = probed_figures(case, robot, run, monitor)
-                rows.append(
+                figures, _ = probed_figures(case, robot, run, monitor)
+                fell = run.fall().fell
+                rows.extend(
                     {
+                        "case": len(rows) // len(probes),
                         "link": probe.link,
                         "force_N": probe.profile[2].force_N,
-                        "fell": run.fall().fell,
-                        **{k: v for k, v in figures.items() if k != "contacts"},
+                        "fell": fell,
+                        "detection_latency_s": figures["detection_latency_s"],
+                        "false_positive_s": figures["false_positive_s"] / len(probes),
+                        **{k: contact[k] for k in CONTACT_FIGURES},
                     }
+                    for probe, contact in zip(probes, figures["contacts"], strict=True)
                 )
                 advance()
         standing = [r for r in rows if not r["fell"]]
@@ -184,6 +217,8 @@ def run_contact_sweep(
             if r["force_error_N"] is not None
         ]
         summary = {
+            "motion": scenario.motion,
+            "contacts_at_once": config.contacts_at_once,
             "count": len(rows),
             "fell": len(rows) - len(standing),
             "link_accuracy": float(np.mean([r["link_accuracy"] or 0.0 for r in standing]))
@@ -198,6 +233,7 @@ def run_contact_sweep(
         }
         write_resolved_config(folder / "config.yaml", config)
         columns = [
+            "case",
             "link",
             "force_N",
             "fell",

@@ -3,9 +3,9 @@
 Per reading: the base state (`BaseStateEstimator`), the generalized-momentum observer's residual
 (`GeneralizedMomentumObserver`), detection on the base force (`ContactDetector`); while a contact
 is on, the touched link (`ContactLinkSearch`), the line of action (`compute_line_of_action`) and
-the contact point on the mesh (`locate_contact_point`). One contact at a time: the base force is
-the sum of all contacts, so several at once need the search over several links and forces that
-is not built yet.
+the contact point on the mesh (`locate_contact_point`). With ``max_contacts`` above one, the
+`MultiContactTracker` takes the place of the last three: several contacts at once, each on a
+link's surface, their forces apart (the base force is only their sum).
 """
 
 from __future__ import annotations
@@ -27,6 +27,12 @@ from exobench.estimation.contact.contact_point import (
 )
 from exobench.estimation.contact.line_of_action import LineOfAction, compute_line_of_action
 from exobench.estimation.contact.momentum_observer import GeneralizedMomentumObserver
+from exobench.estimation.contact.multi_contact import (
+    LocatedContact,
+    MultiContactConfig,
+    MultiContactTracker,
+    candidate_links,
+)
 from exobench.io.config_file import StrictConfig
 from exobench.robot.interface import Sensors
 from exobench.robot.model import RobotModel
@@ -49,6 +55,9 @@ class ContactEstimatorConfig(StrictConfig):
             are found from [s] (0: the observer's own). Detection wants a fast observer, and
             a fast observer passes the torque sensors' noise on to the line's moment; the
             location reads the residual averaged over this time since the contact began.
+        max_contacts: Most contacts told apart at once (1: the line-of-action estimate of a
+            single contact; more: the `MultiContactTracker`).
+        multi: The multi-contact tracker's settings (``max_contacts`` above one).
     """
 
     observer_gain_per_s: float = Field(default=150.0, gt=0.0, le=1000.0)
@@ -58,6 +67,8 @@ class ContactEstimatorConfig(StrictConfig):
     threshold_margin: float = Field(default=1.5, ge=1.0)
     threshold_floor_Nm: float = Field(default=0.15, gt=0.0)
     location_smoothing_s: float = Field(default=0.1, ge=0.0, le=2.0)
+    max_contacts: int = Field(default=1, ge=1, le=6)
+    multi: MultiContactConfig = MultiContactConfig()
 
 
 @dataclass(frozen=True)
@@ -73,6 +84,8 @@ class ContactEstimate:
         line: The line of action (None without a contact).
         point: The contact point (None without a contact, or where the line misses).
         q: The base state's configuration.
+        contacts: Every contact found, the strongest first: the one of ``line`` and ``point``
+            for a single contact; each with its own force for several.
     """
 
     time_s: float
@@ -82,6 +95,7 @@ class ContactEstimate:
     line: LineOfAction | None
     point: ContactPoint | None
     q: FloatArray
+    contacts: tuple[LocatedContact, ...] = ()
 
     @property
     def link(self) -> str | None:
@@ -117,6 +131,16 @@ class ContactEstimator:
         self.detector = ContactDetector(c.detector)
         self.search = ContactLinkSearch(robot, thresholds_Nm)
         self.meshes = meshes or LinkMeshes(robot)
+        self.tracker: MultiContactTracker | None = None
+        if c.max_contacts > 1:
+            self.tracker = MultiContactTracker(
+                robot,
+                self.meshes,
+                candidate_links(robot, self.meshes),
+                thresholds_Nm,
+                c.kind,
+                c.multi.model_copy(update={"max_contacts": c.max_contacts}),
+            )
         self.data = robot.create_data()
         self._located = np.zeros(robot.pinocchio.nv)
         self._time_s = 0.0
@@ -136,6 +160,8 @@ class ContactEstimator:
         state = self.base.reset(sensors)
         self.observer.reset(state.q, state.v, sensors)
         self.detector.reset()
+        if self.tracker is not None:
+            self.tracker.reset()
         self._located, self._time_s = np.zeros_like(self._located), sensors.time_s
         return ContactEstimate(sensors.time_s, False, np.zeros(3), (), None, None, state.q)
 
@@ -148,7 +174,11 @@ class ContactEstimator:
         detection = self.detector.step(sensors.time_s, force)
         located = self._smoothed(residual, sensors.time_s, detection.in_contact and not was_on)
         if not detection.in_contact:
+            if self.tracker is not None and was_on:
+                self.tracker.reset()
             return ContactEstimate(sensors.time_s, False, force, (), None, None, state.q)
+        if self.tracker is not None:
+            return self._several(sensors.time_s, force, located, state.q)
         # A force the base feels and no joint does is on the base's own link.
         links = self.search.find(located[self.robot.base_dofs :]) or (self.search.root_link,)
         rotation = state.rotation
@@ -166,4 +196,21 @@ class ContactEstimator:
         )
         point = locate_contact_point(self.meshes, self.data, state.q, line, self.config.kind)
         ranked = (line.link, *(k for k in links if k != line.link))
-        return ContactEstimate(sensors.time_s, True, force, ranked, line, point, state.q)
+        contacts: tuple[LocatedContact, ...] = ()
+        if point is not None:
+            # One contact: its force is all the base rows feel.
+            contacts = (LocatedContact(point.link, point.point_m, point.normal, force, ""),)
+        return ContactEstimate(sensors.time_s, True, force, ranked, line, point, state.q, contacts)
+
+    def _several(
+        self, time_s: float, force: FloatArray, located: FloatArray, q: FloatArray
+    ) -> ContactEstimate:
+        """The `MultiContactTracker`'s contacts; ``point`` is the strongest's."""
+        assert self.tracker is not None
+        contacts = self.tracker.step(time_s, q, located)
+        if not contacts:
+            return ContactEstimate(time_s, True, force, (), None, None, q)
+        first = contacts[0]
+        point = ContactPoint(first.link, first.point_m, first.normal, False)
+        links = tuple(c.link for c in contacts)
+        return ContactEstimate(time_s, True, force, links, None, point, q, contacts)

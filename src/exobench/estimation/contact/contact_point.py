@@ -99,7 +99,7 @@ class LinkMeshes:
         return self._meshes[joint]
 
 
-def _crossings(
+def mesh_crossings(
     mesh: trimesh.Trimesh, origin: FloatArray, direction: FloatArray
 ) -> tuple[FloatArray, NDArray[np.int_], FloatArray, FloatArray]:
     """Where a ray crosses a mesh: points, triangles, outward normals, distances along it."""
@@ -111,7 +111,7 @@ def _crossings(
     return np.asarray(points), np.asarray(triangles), np.asarray(normals), np.asarray(distances)
 
 
-def _pick(
+def pick_crossing(
     normals: FloatArray, distances: FloatArray, direction: FloatArray, kind: ContactKind
 ) -> int | None:
     """The crossing a contact of ``kind`` acts at (None: no crossing on that side)."""
@@ -161,14 +161,14 @@ def locate_contact_point(
                 continue
             placement = data.oMi[int(carrier)]
             local = placement.rotation.T @ line.direction
-            hits, _, faces, along = _crossings(mesh, placement.actInv(start), local)
+            hits, _, faces, along = mesh_crossings(mesh, placement.actInv(start), local)
             points.extend(placement.act(p) for p in hits)
             normals.extend(placement.rotation @ n for n in faces)
             distances.extend(along)
             owners.extend([int(carrier)] * len(hits))
         if not points:
             continue
-        k = _pick(np.array(normals), np.array(distances), line.direction, kind)
+        k = pick_crossing(np.array(normals), np.array(distances), line.direction, kind)
         if k is not None:
             link = line.link if not on_subtree else meshes.link_of(owners[k])
             return ContactPoint(link, np.asarray(points[k]), np.asarray(normals[k]), on_subtree)

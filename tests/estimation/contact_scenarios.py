@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from exobench.control.controller import Controller
-from exobench.devices.contact_probe import ContactProbe, ContactProbeConfig, ForcePoint
+from exobench.devices.contact_probe import ContactProbe, ContactProbeConfig, held_profile
 from exobench.estimation.contact.base_state import BaseStateEstimator
 from exobench.estimation.contact.momentum_observer import GeneralizedMomentumObserver
 from exobench.experiments.recorder import Recorder
@@ -27,13 +27,7 @@ def pull(
     return ContactProbeConfig(
         name=name,
         link=link,
-        profile=(
-            ForcePoint(time_s=0.0, force_N=0.0),
-            ForcePoint(time_s=start_s, force_N=0.0),
-            ForcePoint(time_s=start_s + 0.1, force_N=force_N),
-            ForcePoint(time_s=end_s, force_N=force_N),
-            ForcePoint(time_s=end_s + 0.1, force_N=0.0),
-        ),
+        profile=held_profile(start_s, end_s, force_N),
         **kwargs,
     )
 

@@ -42,6 +42,22 @@ class ForcePoint(StrictConfig):
     force_N: float = Field(ge=0.0, le=1000.0)
 
 
+def held_profile(
+    start_s: float, end_s: float, force_N: float, ramp_s: float = 0.1
+) -> tuple[ForcePoint, ...]:
+    """A force ramped up over ``ramp_s`` from ``start_s``, held, and ramped down from ``end_s``.
+
+    The times are rounded to the nanosecond, so that ``1.3 + 0.1`` is the 1.4 a config file says.
+    """
+    return (
+        ForcePoint(time_s=0.0, force_N=0.0),
+        ForcePoint(time_s=start_s, force_N=0.0),
+        ForcePoint(time_s=round(start_s + ramp_s, 9), force_N=force_N),
+        ForcePoint(time_s=end_s, force_N=force_N),
+        ForcePoint(time_s=round(end_s + ramp_s, 9), force_N=0.0),
+    )
+
+
 class ContactProbeConfig(StrictConfig):
     """A probe that touches the robot.
 

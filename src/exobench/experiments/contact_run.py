@@ -24,7 +24,11 @@ from pydantic import Field, field_validator, model_validator
 from scipy.optimize import linear_sum_assignment
 
 from exobench.control.servo import TrajectoryPlaybackController
-from exobench.devices.contact_probe import ContactProbe, ContactProbeConfig, ForcePoint
+from exobench.devices.contact_probe import (
+    ContactProbe,
+    ContactProbeConfig,
+    held_profile,
+)
 from exobench.errors import InvalidParameterError, format_choices
 from exobench.estimation.contact.contact_estimator import (
     ContactEstimate,
@@ -53,26 +57,9 @@ THESIS_ELBOW_PULL = ContactProbeConfig(
     link="L_ELBOW_P_S",
     point_in_link_m=(-0.0098, 0.0410, -0.1017),  # on the forearm's outer face, 10 cm down
     direction=(0.3, 1.0, -0.2),
-    profile=(
-        ForcePoint(time_s=0.0, force_N=0.0),
-        ForcePoint(time_s=1.0, force_N=0.0),
-        ForcePoint(time_s=1.1, force_N=25.0),
-        ForcePoint(time_s=2.5, force_N=25.0),
-        ForcePoint(time_s=2.6, force_N=0.0),
-    ),
+    profile=held_profile(1.0, 2.5, 25.0),
 )
 """The thesis's case: 25 N on the left elbow in a fixed direction, held 1.4 s."""
-
-
-def _held(start_s: float, full_s: float, force_N: float) -> tuple[ForcePoint, ...]:
-    """A push ramped up from ``start_s`` to ``full_s``, held to 3.0 s, released by 3.1 s."""
-    return (
-        ForcePoint(time_s=0.0, force_N=0.0),
-        ForcePoint(time_s=start_s, force_N=0.0),
-        ForcePoint(time_s=full_s, force_N=force_N),
-        ForcePoint(time_s=3.0, force_N=force_N),
-        ForcePoint(time_s=3.1, force_N=0.0),
-    )
 
 
 THREE_PUSHES = (
@@ -82,7 +69,7 @@ THREE_PUSHES = (
         point_in_link_m=(-0.0761, 0.0, 0.22),
         direction=(0.994, 0.0, 0.107),
         direction_in="link",
-        profile=_held(1.0, 1.1, 20.0),
+        profile=held_profile(1.0, 3.0, 20.0),
     ),
     ContactProbeConfig(
         name="thigh",
@@ -90,7 +77,7 @@ THREE_PUSHES = (
         point_in_link_m=(0.0692, 0.0, -0.15),
         direction=(-0.972, 0.0, -0.234),
         direction_in="link",
-        profile=_held(1.3, 1.4, 25.0),
+        profile=held_profile(1.3, 3.0, 25.0),
     ),
     ContactProbeConfig(
         name="forearm",
@@ -98,7 +85,7 @@ THREE_PUSHES = (
         point_in_link_m=(0.0, -0.041, -0.1),
         direction=(0.0, 1.0, 0.0),
         direction_in="link",
-        profile=_held(1.6, 1.7, 15.0),
+        profile=held_profile(1.6, 3.0, 15.0),
     ),
 )
 """Three pushes at once (`examples/contact_three_pushes.yaml`): the back of the trunk, the front

@@ -21,7 +21,7 @@ import numpy as np
 import trimesh
 from pydantic import Field, model_validator
 
-from exobench.devices.contact_probe import ContactProbeConfig, ForcePoint
+from exobench.devices.contact_probe import ContactProbeConfig, held_profile
 from exobench.errors import InvalidParameterError
 from exobench.estimation.contact.contact_detector import ContactDetectorConfig
 from exobench.estimation.contact.contact_estimator import ContactEstimatorConfig
@@ -150,13 +150,7 @@ def random_pushes(
                     point_in_link_m=point,
                     direction=direction,
                     direction_in="link",
-                    profile=(
-                        ForcePoint(time_s=0.0, force_N=0.0),
-                        ForcePoint(time_s=start, force_N=0.0),
-                        ForcePoint(time_s=start + 0.1, force_N=force),
-                        ForcePoint(time_s=hold_end, force_N=force),
-                        ForcePoint(time_s=hold_end + 0.1, force_N=0.0),
-                    ),
+                    profile=held_profile(start, hold_end, force),
                 )
             )
         cases.append(tuple(probes))

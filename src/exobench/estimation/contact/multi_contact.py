@@ -17,9 +17,9 @@ other contacts' share gives the line (METHOD.md 3.3, corrected) in the link's fr
 line's crossing with the link's mesh on the pushing side is the new point. Which link of a
 limb a contact is on is chosen by coordinate descent over the candidates, each refined first.
 
-Between searches (every `search_period_s`, and whenever a limb starts or stops exceeding its
-thresholds) the contacts are tracked: each refined once from where it was, the forces fitted
-anew.
+The search runs every `search_period_s`, and on every reading for `settle_s` after a limb starts
+or stops exceeding its thresholds; in between, the contacts are tracked: each refined once from
+where it was, the forces fitted anew.
 """
 
 from __future__ import annotations
@@ -58,6 +58,16 @@ TORSO_GROUP = "waist"
 BLIND_DEPTH = 3
 """How far below the most distal exceeding joint a contact's link may be (a shoulder's three
 axes meet in one point: a force through it loads none of them)."""
+
+UNEXPLAINED_FORCE = 2.0
+"""Whitened base force the limbs' contacts may leave before a torso contact is tried [-]
+(2 N at the default `base_force_scale_N`)."""
+
+UNEXPLAINED_JOINT = 1.0
+"""Whitened joint torque they may leave: a joint's threshold [-]."""
+
+TORSO_GAIN = 0.5
+"""A torso contact stays when it leaves at most this share of the cost without it [-]."""
 
 
 class MultiContactConfig(StrictConfig):
@@ -98,7 +108,8 @@ class LocatedContact:
         point_m: Where [m].
         normal: The surface's outward normal there [-].
         force_N: Its force [N].
-        limb: The joint group it was found on (``waist`` for the torso).
+        limb: The joint group it was found on (``waist`` for the torso; empty from the
+            single-contact estimate).
     """
 
     link: str
@@ -108,7 +119,7 @@ class LocatedContact:
     limb: str
 
 
-@dataclass
+@dataclass(frozen=True)
 class _Fit:
     """Hypotheses by limb with their forces (NNLS over the cone edges)."""
 
@@ -297,11 +308,14 @@ class MultiContactTracker:
         self, fit: _Fit, limb: str, residual: FloatArray, rounds: int, exact: bool = False
     ) -> _Fit:
         """``limb``'s hypothesis refined until the cost stops falling (at most ``rounds``)."""
+        # The mesh's own point may fit a hair worse than the nearest sample did (the sample's
+        # normal, its cone): it is taken unless it costs more than 0.1 % more.
+        slack = 1e-6 + 1e-3 * fit.cost if exact else 0.0
         for _ in range(rounds):
             moved = dict(fit.slots)
             moved[limb] = self._refined(fit, limb, exact)
             trial = self._fit(moved, residual)
-            if trial.cost > fit.cost + (0.0 if not exact else 1e-6 + 1e-3 * fit.cost):
+            if trial.cost > fit.cost + slack:
                 break
             fit = trial
         return fit
@@ -369,8 +383,7 @@ class MultiContactTracker:
                         )
                     )
                 best = min(trials, key=lambda t: t.cost)
-                fit = _Fit({**others, limb: best.slots[limb]}, best.cost, best.weights)
-                fit = self._fit(fit.slots, residual)
+                fit = self._fit({**others, limb: best.slots[limb]}, residual)
         return self._on_mesh(fit, residual)
 
     def _on_mesh(self, fit: _Fit, residual: FloatArray) -> _Fit:
@@ -405,7 +418,10 @@ class MultiContactTracker:
         if TORSO_GROUP in fit.slots or len(fit.slots) >= self.config.max_contacts:
             return fit
         left = residual - self._explained(fit)
-        unexplained = np.linalg.norm(left[:3]) > 2.0 or np.max(np.abs(left[6:])) > 1.0
+        unexplained = (
+            np.linalg.norm(left[:3]) > UNEXPLAINED_FORCE
+            or np.max(np.abs(left[6:])) > UNEXPLAINED_JOINT
+        )
         if not unexplained:
             return fit
         start = next(
@@ -418,7 +434,7 @@ class MultiContactTracker:
         trial = self._choose({**fit.slots, TORSO_GROUP: start}, options, residual)
         forces = trial.forces()
         if (
-            trial.cost < 0.5 * fit.cost
+            trial.cost < TORSO_GAIN * fit.cost
             and np.linalg.norm(forces[TORSO_GROUP]) > self.config.min_force_N
         ):
             return trial

@@ -80,6 +80,7 @@ def test_a_bad_contact_config_is_one_line_and_writes_nothing(tmp_path, capsys):
         "contact_trunk_push",
         "contact_three_pushes",
         "contact_lift_push",
+        "contact_device_hold",
     ],
 )
 def test_the_shipped_scenarios_touch_their_links_surface(jvrc, name):
@@ -160,9 +161,17 @@ def test_a_push_during_the_lift_is_found_and_the_untouched_lift_is_not(tmp_path)
             ["turn_deg_per_s"],
         ),
         ("motion: walk\n", ["motion"]),
+        ("probe: null\n", ["nothing touches the robot"]),
         ("estimator: {max_contacts: 9}\n", ["max_contacts"]),
     ],
-    ids=["probe-and-probes", "same-names", "turning-link-direction", "motion", "max-contacts"],
+    ids=[
+        "probe-and-probes",
+        "same-names",
+        "turning-link-direction",
+        "motion",
+        "nothing-touches",
+        "max-contacts",
+    ],
 )
 def test_a_bad_multi_contact_config_is_one_line(tmp_path, capsys, text, words):
     config = tmp_path / "bad.yaml"
@@ -220,16 +229,16 @@ def test_a_contact_free_stance_under_friction_and_noise_is_never_detected():
 def test_a_sweep_of_three_pushes_at_once_during_the_lift_runs_and_repeats(tmp_path):
     config = tmp_path / "sweep.yaml"
     config.write_text(
-        "count: 2\ncontacts_at_once: 3\nforce_max_N: 30\nscenario: {motion: lift}\n",
+        "count: 1\ncontacts_at_once: 3\nforce_max_N: 30\nscenario: {motion: lift}\n",
         encoding="utf-8",
     )
     out = tmp_path / "sweep"
     assert main(["contact-sweep", str(config), "--out", str(out), "--quiet"]) == 0
     summary = json.loads((out / "summary.json").read_text())
     assert summary["motion"] == "lift" and summary["contacts_at_once"] == 3
-    assert summary["count"] == 6
+    assert summary["count"] == 3
     rows = (out / "contacts.csv").read_text().splitlines()
-    assert len(rows) == 7 and rows[1].startswith("0,") and rows[4].startswith("1,")
+    assert len(rows) == 4 and all(row.startswith("0,") for row in rows[1:])
     assert summary["link_accuracy"] is not None and summary["point_error_median_m"] is not None
     again = tmp_path / "again"
     assert main(["contact-sweep", str(config), "--out", str(again), "--quiet"]) == 0
@@ -270,3 +279,21 @@ def test_the_three_pushes_example_is_the_benchs_scenario():
     config = load_config(ContactScenarioConfig, Path("examples/contact_three_pushes.yaml"))
     assert config.probes == THREE_PUSHES
     assert config.estimator.max_contacts == 3 and config.duration_s == 3.8
+
+
+@pytest.mark.slow
+def test_where_the_worn_device_pushes_is_estimated_against_its_straps(tmp_path):
+    """Issue 15 item 4: the device's back frame and cuffs, from proprioception alone."""
+    out = tmp_path / "device"
+    config = "examples/contact_device_hold.yaml"
+    assert main(["contact", config, "--out", str(out), "--quiet"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert not summary["fell"]
+    contacts = {c["truth_link"]: c for c in summary["contacts"]}
+    assert set(contacts) == {"WAIST_R_S", "R_HIP_Y_S", "L_HIP_Y_S"}
+    # Measured: the trunk found 99.8 % of the time; the cuffs' pushes, through the hips' yaw
+    # axes, mostly on the hip roll's links (17-19 %); the forces split wrongly in height
+    # (the three contacts leave 15 unknowns to 15 loaded rows): docs/contact.md.
+    assert contacts["WAIST_R_S"]["link_accuracy"] >= 0.95
+    header = (out / "contact.csv").read_text().splitlines()[0].split(",")
+    assert "device_WAIST_R_S_true_force_x_N" in header

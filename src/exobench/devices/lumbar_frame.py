@@ -94,6 +94,18 @@ class LumbarFrameMechanism:
         self.attachment_forces = np.zeros((len(self.attachment_names), 3))
         self.attachment_points = np.zeros((len(self.attachment_names), 3))
 
+    @property
+    def attachment_anchors(self) -> tuple[tuple[str, str, FloatArray], ...]:
+        """Where the device touches the robot, in `attachment_names` order.
+
+        Each attachment's name, the robot link it holds and its point in that link [m].
+        """
+        trunk = tuple((n, self.trunk_link, p) for n, p in self.trunk_anchors.items())
+        cuffs = tuple(
+            (f"cuff_{s}", link, self.cuff_in_thigh) for s, link in self.thigh_links.items()
+        )
+        return trunk + cuffs
+
     # ----------------------------------------------------------------- building the scene
     def add_to_spec(self, spec: mujoco.MjSpec) -> None:
         """Add frame, arms, sites and anchor sites on the robot's links."""

@@ -157,6 +157,14 @@ class PneumaticLumbarDevice(SimulatedDevice):
                 mass=0.0,
             )
 
+    @property
+    def contact_columns(self) -> tuple[tuple[str, str, FloatArray], ...]:
+        """The straps and cuffs: each one's force columns, robot link and anchor point."""
+        return tuple(
+            (f"strap_{name}", link, point)
+            for name, link, point in self.mechanism.attachment_anchors
+        )
+
     def bind(self, scene: Scene) -> None:
         """Resolve ids."""
         super().bind(scene)

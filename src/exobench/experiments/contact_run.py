@@ -24,6 +24,7 @@ from pydantic import Field, field_validator, model_validator
 from scipy.optimize import linear_sum_assignment
 
 from exobench.control.servo import TrajectoryPlaybackController
+from exobench.devices import DeviceConfig
 from exobench.devices.contact_probe import (
     ContactProbe,
     ContactProbeConfig,
@@ -99,13 +100,16 @@ class ContactScenarioConfig(StrictConfig):
         duration_s: Length of the probed run [s].
         calibration_s: Length of the contact-free run the thresholds come from [s] (standing;
             a lift's contact-free run is the whole motion, ``duration_s``).
-        motion: What the robot does meanwhile: ``stand`` in its posture, or ``lift``: the
-            built-in lift played back by the servos from the bent posture, from ``lift_start_s``
-            (no device: the contacts are the probes').
+        motion: What the robot does meanwhile: ``stand`` in its posture; ``lift``: the
+            built-in lift played back by the servos from the bent posture, from
+            ``lift_start_s``; ``bent``: the lift's bent posture held.
         lift_start_s: When the lift starts [s].
-        probe: What touches the robot (one probe).
+        probe: What touches the robot (one probe; null: none, for a device alone).
         probes: Several probes at once (instead of ``probe``); the estimator's
             ``max_contacts`` tells them apart.
+        device: A device the robot wears in the probed run (not in the contact-free one):
+            where its straps and cuffs push the robot is estimated too, against their truth
+            (each link's straps summed).
         friction_from_calibration: Sweep the joints on a stand first (`exobench calibrate`)
             and raise each joint's threshold to its identified Coulomb friction plus the
             floor; the joints the sweep leaves alone (the fingers) take the largest identified.
@@ -117,10 +121,11 @@ class ContactScenarioConfig(StrictConfig):
 
     duration_s: float = Field(default=3.5, gt=0.0, le=600.0)
     calibration_s: float = Field(default=1.5, ge=0.5, le=60.0)
-    motion: Literal["stand", "lift"] = "stand"
+    motion: Literal["stand", "lift", "bent"] = "stand"
     lift_start_s: float = Field(default=0.5, ge=0.0, le=60.0)
-    probe: ContactProbeConfig = THESIS_ELBOW_PULL
+    probe: ContactProbeConfig | None = THESIS_ELBOW_PULL
     probes: tuple[ContactProbeConfig, ...] = ()
+    device: DeviceConfig | None = None
     friction_from_calibration: bool = False
     estimator: ContactEstimatorConfig = ContactEstimatorConfig(kind="pull")
     robot: RobotConfig = RobotConfig()
@@ -134,12 +139,16 @@ class ContactScenarioConfig(StrictConfig):
         names = [p.name for p in self.all_probes]
         if len(set(names)) < len(names):
             raise ValueError(f"probe names must differ: {names}")
+        if not names and self.device is None:
+            raise ValueError("nothing touches the robot: give a probe, probes or a device")
         return self
 
     @property
     def all_probes(self) -> tuple[ContactProbeConfig, ...]:
-        """The probes of the run: ``probes``, or the one ``probe``."""
-        return self.probes or (self.probe,)
+        """The probes of the run: ``probes``, or the one ``probe`` (none when it is null)."""
+        if self.probes:
+            return self.probes
+        return (self.probe,) if self.probe is not None else ()
 
     @property
     def contact_free_s(self) -> float:
@@ -158,6 +167,10 @@ class ContactScenarioConfig(StrictConfig):
 
 def _standing(robot: RobotModel) -> FixedPlan:
     return hold_posture(solve_standing_posture(robot))
+
+
+def _bent(robot: RobotModel) -> FixedPlan:
+    return hold_posture(LiftMotionConfig().bent.solve(robot))
 
 
 def _lifting(start_s: float) -> Callable[[RobotModel], FixedPlan]:
@@ -183,10 +196,14 @@ def _monitored_run(
     meshes: LinkMeshes | None,
     show_progress: bool,
     label: str,
+    worn: bool,
 ) -> tuple[Any, ContactMonitor]:
-    plan = _standing if config.motion == "stand" else _lifting(config.lift_start_s)
-    base = Scenario.assemble(config.robot, config.sim, 0.0, None, duration_s, plan)
-    devices = tuple(ContactProbe(base.robot, probe) for probe in probes)
+    plans = {"stand": _standing, "lift": _lifting(config.lift_start_s), "bent": _bent}
+    device = config.device if worn else None
+    base = Scenario.assemble(
+        config.robot, config.sim, 0.0, device, duration_s, plans[config.motion]
+    )
+    devices = (*base.devices, *(ContactProbe(base.robot, probe) for probe in probes))
     scenario = Scenario(base.robot, base.sim, base.plan, duration_s, devices)
     # The estimator knows the robot as the controller does (the model error off the world's).
     estimator = ContactEstimator(believed, thresholds, config.estimator, meshes)
@@ -455,6 +472,7 @@ def contact_thresholds(
         None,
         show_progress,
         "contact-free run",
+        False,
     )
     residuals = np.array(calibration.residuals)[:, robot.base_dofs :]
     times = np.array([e.time_s for e in calibration.estimates])
@@ -486,6 +504,7 @@ def probed_run(
         meshes,
         show_progress,
         "contact",
+        True,
     )
 
 
@@ -503,7 +522,42 @@ def probed_figures(
     for probe in probes:
         force, point = contact_truth(run, probe.config.name, times)
         truths.append(ProbeTruth(probe.config.name, probe.link, force, point - world_offset))
+    truths += device_contact_truths(run, robot, estimates)
     return contact_figures(config, robot, truths, estimates), truths
+
+
+def device_contact_truths(
+    run: Any, robot: RobotModel, estimates: list[ContactEstimate]
+) -> list[ProbeTruth]:
+    """Where the worn devices push the robot: per robot link the sum of their straps' forces.
+
+    The point is the mean of the link's anchors, placed by the estimator's configuration (the
+    truth logs the forces, not the anchors' places; the base state is millimetres off).
+    """
+    times = np.array([e.time_s for e in estimates])
+    truth = run.device_truth
+    columns = list(run.device_columns)
+    rows = np.clip(np.searchsorted(truth[:, 0], times), 0, truth.shape[0] - 1)
+    model, data = robot.pinocchio, robot.create_data()
+    found = []
+    for device in run.plant.scene.devices:
+        prefix = "" if len(run.plant.scene.devices) == 1 else f"{device.name}_"
+        by_link: dict[str, list[tuple[str, FloatArray]]] = {}
+        for stem, link, point in device.contact_columns:
+            by_link.setdefault(link, []).append((stem, point))
+        for link, anchors in by_link.items():
+            force = np.zeros((times.size, 3))
+            for stem, _ in anchors:
+                index = np.array([columns.index(f"{prefix}{stem}_f{a}_N") for a in "xyz"])
+                force += truth[np.ix_(rows, index)]
+            local = np.mean([p for _, p in anchors], axis=0)
+            frame = robot.frame_id(link)
+            points = np.empty((times.size, 3))
+            for k, estimate in enumerate(estimates):
+                pin.framesForwardKinematics(model, data, estimate.q)
+                points[k] = data.oMf[frame].act(local)
+            found.append(ProbeTruth(f"device_{link}", link, force, points))
+    return found
 
 
 def write_contact_table(
@@ -574,8 +628,8 @@ def run_contact(
         on_N = config.estimator.detector.on_N
         figures, truths = probed_figures(config, robot, run, monitor)
         summary = {
-            "probe": config.all_probes[0].name,
-            "link": truths[0].link,
+            "probe": truths[0].name if truths else None,
+            "link": truths[0].link if truths else None,
             "motion": config.motion,
             "duration_s": config.duration_s,
             "fell": run.fall().fell,

@@ -73,6 +73,16 @@ class SimulatedDevice(ABC):
         """The device-specific truth values, in `state_columns` order."""
         return np.zeros(0)
 
+    @property
+    def contact_columns(self) -> tuple[tuple[str, str, FloatArray], ...]:
+        """Where the device touches the robot.
+
+        Each contact's truth-column stem (its force is ``{stem}_f{x,y,z}_N`` in `state_columns`,
+        world axes), the robot link and the point in that link [m]. Empty for a device that
+        acts only through generalized forces.
+        """
+        return ()
+
     def truth_row(self) -> FloatArray:
         """Ground truth of the last step, in `truth_columns` order."""
         return np.concatenate([self.robot_force, self.actuator_force, self.state_row()])

@@ -48,7 +48,7 @@ class ContactSweepConfig(StrictConfig):
     Attributes:
         count: How many cases.
         contacts_at_once: Pushes per case, each on another limb (the estimator's
-            ``max_contacts`` is set to it).
+            ``max_contacts`` is raised to it).
         stagger_s: Time between one push of a case and the next [s].
         seed: Seed of the draw (the same seed gives the same contacts).
         force_min_N: Weakest contact [N].
@@ -169,9 +169,10 @@ def run_contact_sweep(
     Returns:
         The content of ``summary.json``.
     """
-    estimator = config.scenario.estimator.model_copy(
-        update={"kind": "push", "max_contacts": config.contacts_at_once}
-    )
+    # At least one contact per push at once; more where the config asks (the tracker on single
+    # pushes: `scenario: {estimator: {max_contacts: 3}}`).
+    most = max(config.scenario.estimator.max_contacts, config.contacts_at_once)
+    estimator = config.scenario.estimator.model_copy(update={"kind": "push", "max_contacts": most})
     longest = 2.6 + (config.contacts_at_once - 1) * config.stagger_s
     duration = max(config.scenario.duration_s, longest)
     scenario = config.scenario.model_copy(update={"estimator": estimator, "duration_s": duration})

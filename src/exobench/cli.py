@@ -320,7 +320,8 @@ def _cmd_contact(args: argparse.Namespace) -> int:
             f"{_shown(contact['link_accuracy'], 100, '%', 0)} of the contact time, "
             f"point error {_shown(contact['point_error_median_m'], 1000, 'mm')} (median)"
         )
-    print(f"summary: {args.out / 'summary.json'}; figures: force.png, where.png")
+    rendered = ", render.png" if summary.get("render", {}).get("snapshot") else ""
+    print(f"summary: {args.out / 'summary.json'}; figures: force.png, where.png{rendered}")
     return 0
 
 
@@ -684,12 +685,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     contact = commands.add_parser(
         "contact",
-        help="a probe touches the standing robot; detect, measure and locate it from its sensors",
-        description="Stand the robot untouched (the contact-free run the per-joint thresholds "
-        "come from), then with a probe pushing or pulling one of its links; the contact "
-        "estimator (momentum observer, link search, line of action, point on the mesh) runs on "
-        "every reading and is compared with the probe's truth. Writes config.yaml, contact.csv, "
-        "thresholds.csv, summary.json, force.png and where.png.",
+        help="probes or a worn device touch the robot; detect, measure and locate them",
+        description="Run the robot untouched (the contact-free run the per-joint thresholds "
+        "come from), then with probes pushing or pulling its links (or a device worn), "
+        "standing, lifting or holding the bent posture; the contact estimator (momentum "
+        "observer, link search, line of action, point on the mesh; several contacts apart "
+        "with estimator.max_contacts) runs on every reading and is compared with the truth. "
+        "Writes config.yaml, contact.csv, thresholds.csv, summary.json, force.png, where.png "
+        "and render.png.",
     )
     contact.add_argument(
         "config", type=Path, nargs="?", help="a YAML contact scenario (see config-schema contact)"
@@ -702,8 +705,9 @@ def build_parser() -> argparse.ArgumentParser:
     sweep = commands.add_parser(
         "contact-sweep",
         help="seeded random pushes over the robot's links, each detected, measured and located",
-        description="Push random points of random links of the standing robot (5-60 N within "
-        "30 degrees of the surface's normal, from a seed), one at a time, and compare the "
+        description="Push random points of random links of the robot (5-60 N within 30 "
+        "degrees of the surface's normal, from a seed), one at a time or contacts_at_once on "
+        "different limbs, standing or during the lift (scenario.motion), and compare the "
         "contact estimator with each push's truth. Writes config.yaml, contacts.csv and "
         "summary.json.",
     )

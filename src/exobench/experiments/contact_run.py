@@ -1,13 +1,14 @@
-"""`exobench contact`: a probe touches the standing robot, the estimator finds it, both compared.
+"""`exobench contact`: probes or a worn device touch the robot, the estimator finds them, compared.
 
-Two runs in the simulated world: first the robot stands untouched for ``calibration_s`` (the
-contact-free run the link search's per-joint thresholds are calibrated from,
-`calibrate_joint_thresholds`), then it stands with the probe on it while the `ContactEstimator`
-runs on every reading. The probe's truth (force and point, every physics step) gives the
-figures: the detection's latency (from the first instant the true force exceeds the detector's
-on-threshold), the time detected without a true contact (the release after one aside), the
-release's latency, the force's error, the share of the contact time the link is right, and the
-contact point's error.
+Two runs in the simulated world, both of the same motion (standing, the lift, or the bent
+posture held): first the robot untouched (the contact-free run the link search's per-joint
+thresholds are calibrated from, `calibrate_joint_thresholds`), then with the probes on it (and
+the device, where one is worn) while the `ContactEstimator` runs on every reading. The probes'
+truth (force and point, every physics step) and the device's (each link's straps summed) give
+the figures: the detection's latency (from the first instant the true force exceeds the
+detector's on-threshold), the time detected without a true contact (the release after one
+aside), the release's latency, and per contact the force's error, the share of its time the
+link is right, and the contact point's error.
 """
 
 from __future__ import annotations
@@ -611,9 +612,9 @@ def run_contact(
 ) -> dict[str, Any]:
     """Run a contact scenario into the run directory ``out``.
 
-    Writes ``config.yaml``, ``contact.csv`` (per reading: estimated and true force, whether a
-    contact is detected, the estimated and true point), ``thresholds.csv``, ``summary.json``,
-    ``force.png`` and ``where.png``.
+    Writes ``config.yaml``, ``contact.csv`` (`write_contact_table`), ``thresholds.csv``,
+    ``summary.json``, ``force.png``, ``where.png`` and ``render.png`` (`render_contacts`, where
+    a GL backend is found; ``summary.json``'s ``render`` says which or why not).
 
     Returns:
         The content of ``summary.json``.

@@ -247,26 +247,18 @@ def test_a_sweep_of_three_pushes_at_once_during_the_lift_runs_and_repeats(tmp_pa
 
 def test_a_sweeps_pushes_at_once_are_on_different_limbs(jvrc):
     from exobench.estimation.contact.contact_point import LinkMeshes
-    from exobench.estimation.contact.multi_contact import candidate_links, contact_limbs
+    from exobench.estimation.contact.multi_contact import candidate_links, limb_of_links
     from exobench.experiments.contact_sweep import ContactSweepConfig, random_pushes
 
     meshes = LinkMeshes(jvrc)
-    model = jvrc.pinocchio
-    joints = [
-        int(model.frames[jvrc.frame_id(k)].parentJoint) for k in candidate_links(jvrc, meshes)
-    ]
-    limbs, torso = contact_limbs(jvrc, joints)
-
-    def limb(link: str) -> str:
-        joint = int(model.frames[jvrc.frame_id(link)].parentJoint)
-        return next(
-            (g for g, js in limbs.items() if joint in js), "torso" if joint in torso else ""
-        )
+    limb_of = limb_of_links(jvrc, candidate_links(jvrc, meshes))
+    assert limb_of["L_ELBOW_Y_S"] == "left_arm" and limb_of["WAIST_R_S"] == "torso"
+    assert limb_of[jvrc.description.frames["pelvis"]] == "torso"
 
     cases = random_pushes(jvrc, meshes, ContactSweepConfig(count=20, contacts_at_once=3))
     assert len(cases) == 20
     for probes in cases:
-        assert len({limb(p.link) for p in probes}) == 3, [p.link for p in probes]
+        assert len({limb_of[p.link] for p in probes}) == 3, [p.link for p in probes]
         assert [p.name for p in probes] == ["probe1", "probe2", "probe3"]
         starts = [p.profile[1].time_s for p in probes]
         assert starts == sorted(starts) and len(set(starts)) == 3

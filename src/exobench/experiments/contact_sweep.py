@@ -26,7 +26,8 @@ from exobench.errors import InvalidParameterError
 from exobench.estimation.contact.contact_detector import ContactDetectorConfig
 from exobench.estimation.contact.contact_estimator import ContactEstimatorConfig
 from exobench.estimation.contact.contact_point import LinkMeshes
-from exobench.estimation.contact.multi_contact import candidate_links, contact_limbs
+from exobench.estimation.contact.multi_contact import candidate_links, limb_of_links
+from exobench.estimation.contact.surface_samples import tangent_basis
 from exobench.experiments.contact_run import (
     ContactScenarioConfig,
     contact_thresholds,
@@ -94,10 +95,7 @@ def _random_push(
     # Uniform over the cone's solid angle about the inward normal.
     tilt = math.acos(1.0 - float(rng.uniform()) * (1.0 - math.cos(math.radians(config.cone_deg))))
     turn = float(rng.uniform(0.0, 2.0 * math.pi))
-    helper = np.array([1.0, 0.0, 0.0]) if abs(inward[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    u = np.cross(inward, helper)
-    u /= np.linalg.norm(u)
-    w = np.cross(inward, u)
+    u, w = tangent_basis(inward)
     local = math.cos(tilt) * inward + math.sin(tilt) * (math.cos(turn) * u + math.sin(turn) * w)
     # The mesh is in the joint's frame; the probe's point and direction in the link's.
     point = frame.placement.actInv(points[0])
@@ -115,17 +113,8 @@ def random_pushes(
 ) -> list[tuple[ContactProbeConfig, ...]]:
     """The sweep's cases: ``contacts_at_once`` probes each, on different limbs, from the seed."""
     rng = np.random.default_rng(config.seed)
-    model = robot.pinocchio
     links = candidate_links(robot, meshes)
-    joint_of = {link: int(model.frames[robot.frame_id(link)].parentJoint) for link in links}
-    limbs, torso = contact_limbs(robot, list(joint_of.values()))
-
-    def limb(link: str) -> str:
-        joint = joint_of[link]
-        named = (g for g, joints in limbs.items() if joint in joints)
-        return next(named, "torso" if joint in torso else link)
-
-    limb_of = {link: limb(link) for link in links}
+    limb_of = limb_of_links(robot, links)
     n = config.contacts_at_once
     if len(set(limb_of.values())) < n:
         raise InvalidParameterError(

@@ -162,6 +162,23 @@ def contact_limbs(
     return limbs, torso
 
 
+def limb_of_links(robot: RobotModel, links: Sequence[str]) -> dict[str, str]:
+    """Which limb each link is on.
+
+    Its joint group, ``torso`` for the base's and the waist's links (`contact_limbs`), the
+    link itself for one in neither.
+    """
+    model = robot.pinocchio
+    joint_of = {link: int(model.frames[robot.frame_id(link)].parentJoint) for link in links}
+    limbs, torso = contact_limbs(robot, list(joint_of.values()))
+
+    def limb(joint: int, link: str) -> str:
+        named = (g for g, joints in limbs.items() if joint in joints)
+        return next(named, "torso" if joint in torso else link)
+
+    return {link: limb(joint, link) for link, joint in joint_of.items()}
+
+
 class MultiContactTracker:
     """Finds and follows up to `max_contacts` contacts from the observer's residual.
 

@@ -52,6 +52,14 @@ def cross3(a: FloatArray, b: FloatArray) -> FloatArray:
     )
 
 
+def tangent_basis(axis: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Two unit vectors that make a right-handed frame with the unit ``axis``."""
+    helper = np.array([1.0, 0.0, 0.0]) if abs(axis[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    u = cross3(axis, helper)
+    u /= np.linalg.norm(u)
+    return u, cross3(axis, u)
+
+
 def point_selector(points: FloatArray) -> FloatArray:
     """``E(p) = [I, −[p]×]`` for each point (n x 3 x 6): the point's rows of a joint's twist."""
     identity = np.broadcast_to(np.eye(3), (*points.shape[:-1], 3, 3))
@@ -70,10 +78,7 @@ def friction_cone_generators(
         kind: ``push`` (the force points into the surface) or ``pull`` (out of it).
     """
     axis = -normal if kind == "push" else normal
-    helper = np.array([1.0, 0.0, 0.0]) if abs(axis[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    u = cross3(axis, helper)
-    u /= np.linalg.norm(u)
-    w = cross3(axis, u)
+    u, w = tangent_basis(axis)
     angles = 2.0 * np.pi * np.arange(edges) / edges
     rays = axis[None] + friction * (np.cos(angles)[:, None] * u + np.sin(angles)[:, None] * w)
     return np.asarray(rays / np.linalg.norm(rays, axis=1, keepdims=True))

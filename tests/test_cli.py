@@ -145,5 +145,14 @@ def test_bench_writes_the_figures(tmp_path, capsys):
         "contact_free_step_us",
         "contact_step_us_three",
         "contact_step_us_three_p99",
+        "mujoco_only_realtime_factor",
+        "evaluation_realtime_factor",
+        "overhead_ratio",
+        "overhead_ratio_per_physics_step",
     ):
         assert figures[key] > 0
+    # Step 1 and three replays, credited two steps: the ratio is at least twice the loop's own.
+    assert figures["evaluation_simulated_passes"] == 4
+    assert figures["overhead_ratio"] == pytest.approx(
+        2 * figures["overhead_ratio_per_physics_step"]
+    )

@@ -80,11 +80,15 @@ def mujoco_only_realtime_factor(config: EvaluationConfig | None = None) -> float
     return float(steps * model.opt.timestep / wall)
 
 
-def evaluation_realtime_factor(config: EvaluationConfig | None = None) -> float:
+def evaluation_realtime_factor(config: EvaluationConfig | None = None) -> tuple[float, int]:
     """Real-time factor of one evaluation condition: both steps, no rendering, no report.
 
     Its two steps' simulated time over the wall time of the whole condition: setting up, step 1,
     every replay of step 2, the subtraction and the tables.
+
+    Returns:
+        The factor and how many times the condition's duration was simulated (step 1 and each
+        replay of step 2).
     """
     config = (config or EvaluationConfig()).model_copy(update={"render": False})
     condition = config.conditions[0]
@@ -92,21 +96,26 @@ def evaluation_realtime_factor(config: EvaluationConfig | None = None) -> float:
         start = time.perf_counter()
         facts = run_condition(config, condition, Path(tmp) / condition.name, False)
         wall = time.perf_counter() - start
-    return facts.simulated_s / wall
+    return facts.simulated_s / wall, 1 + facts.replays
 
 
 def overhead_figures() -> dict[str, float]:
     """The evaluation's overhead over bare physics, on the demo's first condition.
 
     `mujoco_only_realtime_factor`, `evaluation_realtime_factor` and their ratio, measured one
-    after the other in this process.
+    after the other in this process. The protocol simulates the duration once per replay as
+    well as for step 1 but is credited two steps, so ``overhead_ratio`` is at least
+    ``passes / 2`` however fast the loop; ``overhead_ratio_per_physics_step`` credits every
+    simulated pass and measures the loop's own cost over bare physics.
     """
     mujoco_only = mujoco_only_realtime_factor()
-    evaluation = evaluation_realtime_factor()
+    evaluation, passes = evaluation_realtime_factor()
     return {
         "mujoco_only_realtime_factor": mujoco_only,
         "evaluation_realtime_factor": evaluation,
         "overhead_ratio": mujoco_only / evaluation,
+        "evaluation_simulated_passes": float(passes),
+        "overhead_ratio_per_physics_step": mujoco_only / (evaluation * passes / 2.0),
     }
 
 

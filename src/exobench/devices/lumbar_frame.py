@@ -14,7 +14,6 @@ on ``φ`` (negative = extension, lifting the trunk).
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING
 
 import mujoco
@@ -24,7 +23,8 @@ from numpy.typing import NDArray
 from scipy.optimize import minimize_scalar
 
 from exobench.devices.config import LumbarFrameConfig
-from exobench.devices.generalized_force import to_pinocchio_generalized
+from exobench.devices.generalized_force import pinocchio_generalized_into
+from exobench.devices.strap_law import dof_chains, lumbar_frame_forces
 from exobench.robot.model import RobotModel
 
 if TYPE_CHECKING:
@@ -40,11 +40,6 @@ PAD_RGBA = [0.9, 0.9, 0.92, 1.0]
 def _mirror(point: tuple[float, float, float], side: str) -> FloatArray:
     x, y, z = point
     return np.array([x, -y if side == "right" else y, z])
-
-
-def _cross3(a: list[float], b: list[float]) -> list[float]:
-    """Cross product of two 3-vectors as Python floats."""
-    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
 
 def rotate_flexion(vector: FloatArray, angle_rad: float) -> FloatArray:
@@ -242,8 +237,27 @@ class LumbarFrameMechanism:
         for i, s in enumerate(SIDES):
             self._groups.append((self.thigh_bodies[s], self.arm_bodies[s], [n_trunk + i]))
         self._cuff_sites = {s: int(self._device_sites[n_trunk + i]) for i, s in enumerate(SIDES)}
+        self._cuff_site_ids = np.array([self._cuff_sites[s] for s in SIDES])
+        self._hinge_dofs = np.array([self.hinge_dof[s] for s in SIDES])
+        self._group_bodies = np.array([(robot, device) for robot, device, _ in self._groups])
+        self._group_rows = np.array([(rows[0], rows[-1] + 1) for _, _, rows in self._groups])
+        self._drive_bodies = np.array(
+            [
+                self.frame_body,
+                self.trunk_body,
+                *(self.arm_bodies[s] for s in SIDES),
+                *(self.thigh_bodies[s] for s in SIDES),
+            ]
+        )
+        self._chains = dof_chains(model)
+        self._body_rootid = np.asarray(model.body_rootid, dtype=np.int64)
+        self._gain_table = np.array(self._scaled_gains, dtype=float)
+        self._wrenches = np.zeros((len(self._groups), 3, 3))
+        self._drive_forces = np.zeros((len(SIDES), 3))
         self._robot_qfrc = np.zeros(model.nv)
         self._actuator_qfrc = np.zeros(model.nv)
+        self._robot_tau = np.zeros(self.robot.nv)
+        self._actuator_tau = np.zeros(self.robot.nv)
 
     # ----------------------------------------------------------------- state
     def reset(self, data: mujoco.MjData) -> None:
@@ -290,119 +304,72 @@ class LumbarFrameMechanism:
         i = self.attachment_names.index(name)
         k, c, dk, dc = self._gains[i]
         self._scaled_gains[i] = (share * k, share * c, share * dk, share * dc)
+        self._gain_table[i] = self._scaled_gains[i]
 
     def restore_attachments(self) -> None:
         """Every strap at its own stiffness and damping again."""
         self._scaled_gains = list(self._gains)
+        self._gain_table = np.array(self._scaled_gains, dtype=float)
 
     def hinge_angles(self, data: mujoco.MjData) -> FloatArray:
         """Flexion angle of each hinge, right then left [rad]."""
-        return np.array([data.qpos[self.hinge_qpos[s]] for s in SIDES])
+        qpos = data.qpos
+        return np.array([qpos[self.hinge_qpos[s]] for s in SIDES])
 
     # ----------------------------------------------------------------- forces
-    def apply_attachments(self, data: mujoco.MjData) -> None:
-        """Apply every strap's spring-damper force to device and robot.
+    def apply_forces(self, data: mujoco.MjData, torques: FloatArray) -> None:
+        """Apply the straps' forces and drive the hinges, as `lumbar_frame_forces` computes.
 
-        ``F = K Δp + C Δv`` on the robot at its anchor (``−F`` on the device at the same point),
-        ``Δp``, ``Δv`` the device anchor's offset and relative velocity,
-        ``K = k I + (k_ax − k) a aᵀ`` with ``a`` the robot link's z axis (the thigh's long axis
-        for a cuff), likewise ``C``.
-        Point velocities come from MuJoCo's com-based body velocities, ``v + ω × (p − c)``.
-        The arithmetic is done on Python floats: on 3-vectors each NumPy call costs more than
-        the arithmetic, and this runs every physics step. The robot's share goes to
-        ``data.qfrc_applied`` and to the robot buffer.
-        """
-        model = self.scene.model
-        sites = self._all_sites
-        points = data.site_xpos[sites].tolist()
-        cvel = data.cvel[self._all_bodies].tolist()
-        centers = data.subtree_com[self._all_roots].tolist()
-        axes = data.xmat[self._robot_bodies][:, 2::3].tolist()
-        n = len(self._robot_sites)
-        forces = []
-        for i in range(n):
-            velocities = []
-            for j in (i, n + i):  # the robot's point, then the device's
-                (wx, wy, wz, vx, vy, vz) = cvel[j]
-                px, py, pz = points[j]
-                cx, cy, cz = centers[j]
-                lx, ly, lz = px - cx, py - cy, pz - cz
-                velocities.append(
-                    (vx + wy * lz - wz * ly, vy + wz * lx - wx * lz, vz + wx * ly - wy * lx)
-                )
-            dp = [points[n + i][a] - points[i][a] for a in range(3)]
-            dv = [velocities[1][a] - velocities[0][a] for a in range(3)]
-            ax = axes[i]
-            along = ax[0] * dp[0] + ax[1] * dp[1] + ax[2] * dp[2]
-            along_v = ax[0] * dv[0] + ax[1] * dv[1] + ax[2] * dv[2]
-            k, c, dk, dc = self._scaled_gains[i]
-            axial = dk * along + dc * along_v
-            forces.append([k * dp[a] + c * dv[a] + axial * ax[a] for a in range(3)])
-        self.attachment_forces[:] = forces
-        self.attachment_points[:] = points[:n]
-        self._robot_qfrc[:] = 0.0
-        for robot_body, device_body, rows in self._groups:
-            # One call per body: the straps' forces as a force and a moment about the first
-            # anchor (mj_applyFT maps a wrench at a point through the body's Jacobian).
-            ox, oy, oz = points[rows[0]]
-            force = [0.0, 0.0, 0.0]
-            moment = [0.0, 0.0, 0.0]
-            for r in rows:
-                fx, fy, fz = forces[r]
-                lx, ly, lz = points[r][0] - ox, points[r][1] - oy, points[r][2] - oz
-                force = [force[0] + fx, force[1] + fy, force[2] + fz]
-                moment = [
-                    moment[0] + ly * fz - lz * fy,
-                    moment[1] + lz * fx - lx * fz,
-                    moment[2] + lx * fy - ly * fx,
-                ]
-            f = np.array(force)
-            m = np.array(moment)
-            o = np.array((ox, oy, oz))
-            mujoco.mj_applyFT(model, data, -f, -m, o, device_body, data.qfrc_applied)
-            mujoco.mj_applyFT(model, data, f, m, o, robot_body, self._robot_qfrc)
-        data.qfrc_applied += self._robot_qfrc
-
-    def apply_hinge_torques(self, data: mujoco.MjData, torques: FloatArray) -> None:
-        """Drive the hinges and compute the actuators' share of the force on the robot.
-
-        The actuators' share is what a massless device in quasi-static balance would pass on:
-        the cuff, free to slide, pushes its thigh at point ``C`` along ``n = ẑ_thigh × a`` (``a``
-        the hinge axis) with ``f = τ / (((C − H) × n) · a)``, and the frame passes the opposite
-        force at ``C`` to the trunk.
+        Each strap is a spring-damper between a device point and a robot point,
+        ``F = K Δp + C Δv`` on the robot at its anchor and ``−F`` on the device at the same
+        point, so action and reaction balance; ``K = k I + (k_ax − k) a aᵀ``, ``a`` the robot
+        link's z axis (the thigh's long axis for a cuff), likewise ``C``. The hinges take
+        their torques; the actuators' share of the force on the robot is what a massless
+        device in quasi-static balance would pass on: each cuff pushes its thigh, the frame
+        the trunk, with the opposite force at the cuff. The robot's total and actuator parts
+        are then available from `robot_generalized_forces`.
 
         Args:
-            data: MuJoCo data.
+            data: MuJoCo data, positions and velocities evaluated (after ``mj_step1``).
             torques: Generalized torque on each hinge angle, right then left [N·m].
         """
-        model = self.scene.model
-        self._actuator_qfrc[:] = 0.0
-        zero = np.zeros(3)
-        axis = data.xmat[self.frame_body].reshape(3, 3).dot(HINGE_AXIS).tolist()
-        for side, torque in zip(SIDES, torques, strict=True):
-            data.qfrc_applied[self.hinge_dof[side]] += torque
-            if torque == 0.0:
-                continue
-            hinge = data.xpos[self.arm_bodies[side]].tolist()
-            cuff = data.site_xpos[self._cuff_sites[side]]
-            thigh_axis = data.xmat[self.thigh_bodies[side]][2::3].tolist()
-            normal = _cross3(thigh_axis, axis)
-            norm = math.sqrt(sum(x * x for x in normal))
-            normal = [x / norm for x in normal]
-            arm = [c - h for c, h in zip(cuff.tolist(), hinge, strict=True)]
-            lever = sum(x * y for x, y in zip(_cross3(arm, normal), axis, strict=True))
-            force = np.array(normal) * (torque / lever)
-            mujoco.mj_applyFT(
-                model, data, force, zero, cuff, self.thigh_bodies[side], self._actuator_qfrc
-            )
-            mujoco.mj_applyFT(model, data, -force, zero, cuff, self.trunk_body, self._actuator_qfrc)
-
-    def robot_generalized_forces(self, data: mujoco.MjData) -> tuple[FloatArray, FloatArray]:
-        """Total and actuator generalized force on the robot, Pinocchio convention."""
-        return (
-            to_pinocchio_generalized(self.scene, self._robot_qfrc, data.qpos),
-            to_pinocchio_generalized(self.scene, self._actuator_qfrc, data.qpos),
+        lumbar_frame_forces(
+            (data.site_xpos, data.xpos, data.xmat, data.cvel, data.subtree_com, data.cdof),
+            data.qfrc_applied,
+            self._chains,
+            self._body_rootid,
+            self._all_sites,
+            self._all_bodies,
+            self._all_roots,
+            self._gain_table,
+            self._group_rows,
+            self._group_bodies,
+            self._drive_bodies,
+            self._cuff_site_ids,
+            self._hinge_dofs,
+            np.ascontiguousarray(torques, dtype=float),
+            (
+                self.attachment_forces,
+                self.attachment_points,
+                self._wrenches,
+                self._robot_qfrc,
+                self._actuator_qfrc,
+                self._drive_forces,
+            ),
         )
+        scene = self.scene
+        for qfrc, out in (
+            (self._robot_qfrc, self._robot_tau),
+            (self._actuator_qfrc, self._actuator_tau),
+        ):
+            pinocchio_generalized_into(qfrc, data.qpos, scene.free_joint, scene.dof_index, out)
+
+    def robot_generalized_forces(self) -> tuple[FloatArray, FloatArray]:
+        """Total and actuator generalized force on the robot of the last `apply_forces`.
+
+        Pinocchio's convention; the mechanism's own arrays, overwritten by the next step.
+        """
+        return self._robot_tau, self._actuator_tau
 
     @property
     def attachment_columns(self) -> list[str]:

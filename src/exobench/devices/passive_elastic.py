@@ -79,6 +79,5 @@ class PassiveElasticDevice(SimulatedDevice):
             self.hinge_torques[i] = -spring_extension_torque(
                 float(angle), c.stiffness_Nm_per_rad, c.engage_angle_rad, c.max_torque_Nm
             )
-        self.mechanism.apply_attachments(data)
-        self.mechanism.apply_hinge_torques(data, self.hinge_torques)
-        self.robot_force, self.actuator_force = self.mechanism.robot_generalized_forces(data)
+        self.mechanism.apply_forces(data, self.hinge_torques)
+        self.robot_force, self.actuator_force = self.mechanism.robot_generalized_forces()

@@ -76,6 +76,16 @@ class MuscleGeometry:
         rate_x, rate_z = self.r * math.sin(a), -self.r * math.cos(a)
         return -(span_x * rate_x + span_z * rate_z) / math.hypot(span_x, span_z)
 
+    def contraction_and_moment_arm(self, angle_rad: float) -> tuple[float, float]:
+        """`contraction` and `moment_arm` at once (the same numbers, one lever tip)."""
+        a = angle_rad - self.gamma
+        r = self.r
+        tip_x, tip_z = -r * math.cos(a), -r * math.sin(a)
+        span_x, span_z = self.anchor[0] - tip_x, self.anchor[1] - tip_z
+        length = math.hypot(span_x, span_z)
+        rate_x, rate_z = r * math.sin(a), -r * math.cos(a)
+        return 1.0 - length / self.rest_length_m, -(span_x * rate_x + span_z * rate_z) / length
+
     def contraction(self, angle_rad: float) -> float:
         """``ε(φ) = (L₀ − L(φ)) / L₀`` [-]."""
         return 1.0 - self.length(angle_rad) / self.rest_length_m
@@ -111,6 +121,7 @@ class PneumaticLumbarDevice(SimulatedDevice):
         self.muscle_forces = np.zeros(2)
         self.hinge_torques = np.zeros(2)
         self.angles = np.zeros(2)
+        self.contractions = [0.0, 0.0]
 
     @property
     def state_columns(self) -> list[str]:
@@ -131,7 +142,7 @@ class PneumaticLumbarDevice(SimulatedDevice):
         for i in range(2):
             row += [
                 self.angles[i],
-                self.geometry.contraction(self.angles[i]),
+                self.contractions[i],
                 self.muscle_forces[i],
                 -self.hinge_torques[i],
             ]
@@ -197,15 +208,14 @@ class PneumaticLumbarDevice(SimulatedDevice):
                 self.mechanism.set_attachment_share(fault.strap, fault.remaining_share)
         pressure = self.acting_pressure_Pa = self.pressure.pressure_Pa
         self.angles = self.mechanism.hinge_angles(data)
-        for i, angle in enumerate(self.angles):
-            epsilon = self.geometry.contraction(float(angle))
-            force = mckibben_force(
-                pressure, epsilon, self.config.muscle.diameter_m, self.braid_angle_rad
-            )
-            self.muscle_forces[i] = 0.0 if i in failed else force
-            self.hinge_torques[i] = -self.muscle_forces[i] * self.geometry.moment_arm(float(angle))
-        self.mechanism.apply_attachments(data)
-        self.mechanism.apply_hinge_torques(data, self.hinge_torques)
-        self.robot_force, self.actuator_force = self.mechanism.robot_generalized_forces(data)
+        diameter, braid = self.config.muscle.diameter_m, self.braid_angle_rad
+        for i, angle in enumerate(self.angles.tolist()):
+            epsilon, moment_arm = self.geometry.contraction_and_moment_arm(angle)
+            self.contractions[i] = epsilon
+            force = 0.0 if i in failed else mckibben_force(pressure, epsilon, diameter, braid)
+            self.muscle_forces[i] = force
+            self.hinge_torques[i] = -force * moment_arm
+        self.mechanism.apply_forces(data, self.hinge_torques)
+        self.robot_force, self.actuator_force = self.mechanism.robot_generalized_forces()
         # The pressure acting during this step was the one at its start; advance it for the next.
         self.pressure.step(self.valve_open, dt_s, leak)

@@ -15,6 +15,8 @@ Any of them is latched with its time and reason.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
@@ -75,11 +77,12 @@ class SensorFallDetector:
         self._time_s = 0.0
         self._unloaded_since: float | None = None
         self._saturated_since = np.full(self.effort_limits_Nm.size, np.nan)
+        self._limits_at_share = self.config.saturation_share * self.effort_limits_Nm
 
     @property
     def tilt_rad(self) -> float:
         """The base's tilt from the vertical: its z axis against the estimated up [rad]."""
-        return float(np.arccos(np.clip(self.up[2], -1.0, 1.0)))
+        return math.acos(min(max(float(self.up[2]), -1.0), 1.0))
 
     @property
     def tilt_beyond_start_rad(self) -> float:
@@ -101,13 +104,21 @@ class SensorFallDetector:
         t = sensors.time_s
         dt = max(t - self._time_s, 0.0)
         self._time_s = t
-        # Gravity is fixed in the world: in the rotating IMU frame it turns by −ω × up.
-        up = self.up - dt * np.cross(sensors.gyro_rad_s, self.up)
-        specific = np.asarray(sensors.accelerometer_m_s2, dtype=float)
-        norm = float(np.linalg.norm(specific))
+        # Gravity is fixed in the world: in the rotating IMU frame it turns by −ω × up. On
+        # 3-vectors, Python floats are faster than NumPy calls (this runs every control step).
+        u0, u1, u2 = self.up.tolist()
+        g0, g1, g2 = sensors.gyro_rad_s.tolist()
+        up = [
+            u0 - dt * (g1 * u2 - g2 * u1),
+            u1 - dt * (g2 * u0 - g0 * u2),
+            u2 - dt * (g0 * u1 - g1 * u0),
+        ]
+        specific = [float(a) for a in sensors.accelerometer_m_s2]
+        norm = math.sqrt(specific[0] ** 2 + specific[1] ** 2 + specific[2] ** 2)
         if 0.5 * G < norm < 1.5 * G:
-            up += min(c.attitude_gain_per_s * dt, 1.0) * (specific / norm - up)
-        self.up = _direction(up, self.up)
+            gain = min(c.attitude_gain_per_s * dt, 1.0)
+            up = [u + gain * (a / norm - u) for u, a in zip(up, specific, strict=True)]
+        self.up = _direction(np.array(up), self.up)
         if self.verdict.fell:
             return self.verdict
         if self.tilt_beyond_start_rad > c.max_tilt_rad:
@@ -123,12 +134,15 @@ class SensorFallDetector:
                 return self.verdict
         else:
             self._unloaded_since = None
-        at_limit = np.abs(sensors.joint_torques_Nm) >= c.saturation_share * self.effort_limits_Nm
-        self._saturated_since[~at_limit] = np.nan
-        self._saturated_since[at_limit & np.isnan(self._saturated_since)] = t
-        held = np.flatnonzero(
-            t - np.nan_to_num(self._saturated_since, nan=t) >= c.saturation_window_s
-        )
+        at_limit = np.abs(sensors.joint_torques_Nm) >= self._limits_at_share
+        since = self._saturated_since
+        if not at_limit.any():
+            since.fill(np.nan)
+            return self.verdict
+        since[~at_limit] = np.nan
+        since[at_limit & np.isnan(since)] = t
+        # A joint not at its limit holds NaN, which compares false.
+        held = np.flatnonzero(t - since >= c.saturation_window_s)
         if held.size:
             joint = self.joint_names[int(held[0])]
             self._fall(t, f"joint {joint} stayed at its torque limit")
@@ -139,8 +153,8 @@ class SensorFallDetector:
 
 
 def _direction(vector: NDArray[np.float64], fallback: NDArray[np.float64]) -> NDArray[np.float64]:
-    norm = float(np.linalg.norm(vector))
-    if not np.isfinite(norm) or norm == 0.0:
+    x, y, z = (float(a) for a in vector)
+    norm = math.sqrt(x * x + y * y + z * z)
+    if not math.isfinite(norm) or norm == 0.0:
         return fallback
-    unit: NDArray[np.float64] = np.asarray(vector, dtype=float) / norm
-    return unit
+    return np.array([x / norm, y / norm, z / norm])

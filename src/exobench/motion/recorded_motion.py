@@ -93,7 +93,7 @@ def trunk_heights(robot: RobotModel, trajectory: JointTrajectory) -> FloatArray:
     trunk = robot.description.frames.get("trunk", "trunk")
     heights = np.zeros(trajectory.times_s.size)
     for k, joints in enumerate(trajectory.columns(robot.joint_names)):
-        q = configuration_with_foot_fixed(robot, joints, "right_sole", sole)
+        q = configuration_with_foot_fixed(robot, joints, "right_sole", sole, data)
         chest = frame_placement(robot, data, q, trunk).act(
             np.array([0.0, 0.0, CHEST_ABOVE_TRUNK_FRAME_M])
         )

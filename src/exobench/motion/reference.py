@@ -32,10 +32,11 @@ def path_configurations(robot: RobotModel, path: JointPath, x: FloatArray) -> li
     joints = np.zeros(robot.n_joints)
     index = robot.joint_indices(list(path.joint_names))
     foot = pin.SE3.Identity()
+    data = robot.create_data()
     out = []
     for xi in x:
         joints[index] = path.position(float(xi))
-        out.append(configuration_with_foot_fixed(robot, joints, "right_sole", foot))
+        out.append(configuration_with_foot_fixed(robot, joints, "right_sole", foot, data))
     return out
 
 

@@ -15,10 +15,39 @@ from __future__ import annotations
 
 import mujoco
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
+
+
+@njit(cache=True)
+def servo_torques(
+    previous: FloatArray,
+    target: FloatArray,
+    velocity_reference: FloatArray,
+    fraction: float,
+    kp: FloatArray,
+    kd: FloatArray,
+    limit: FloatArray,
+    qpos: FloatArray,
+    qvel: FloatArray,
+    qpos_index: IntArray,
+    dof_index: IntArray,
+    out: FloatArray,
+    out_index: IntArray,
+) -> None:  # pragma: no cover - compiled; covered through JointServo
+    """``out[out_index] = clip(kp (q_ref − q) + kd (q̇_ref − q̇), ±τ_max)`` (the module's law).
+
+    Compiled, since it runs every physics step; each element is computed in the order of the
+    NumPy expression it replaced, so the torques are the same doubles.
+    """
+    for i in range(kp.size):
+        reference = previous[i] + fraction * (target[i] - previous[i])
+        torque = kp[i] * (reference - qpos[qpos_index[i]])
+        torque += kd[i] * (velocity_reference[i] - qvel[dof_index[i]])
+        out[out_index[i]] = min(max(torque, -limit[i]), limit[i])
 
 
 class JointServo:
@@ -42,31 +71,54 @@ class JointServo:
         dof_index: IntArray,
         actuator_index: IntArray,
     ) -> None:
-        self.kp, self.kd, self.limit = kp, kd, effort_limit
-        self.qpos_index, self.dof_index, self.actuator_index = qpos_index, dof_index, actuator_index
+        self.kp, self.kd, self.limit = (
+            np.ascontiguousarray(a, float) for a in (kp, kd, effort_limit)
+        )
+        self.qpos_index, self.dof_index, self.actuator_index = (
+            np.ascontiguousarray(a, np.int64) for a in (qpos_index, dof_index, actuator_index)
+        )
+        self._all = np.arange(self.kp.size)
         self.previous = np.zeros(kp.size)
         self.target = np.zeros(kp.size)
         self.velocity_reference = np.zeros(kp.size)
 
     def reset(self, positions_rad: FloatArray) -> None:
         """Hold ``positions_rad`` at rest."""
-        self.previous = np.asarray(positions_rad, dtype=float).copy()
+        self.previous = np.array(positions_rad, dtype=float)
         self.target = self.previous.copy()
         self.velocity_reference = np.zeros_like(self.target)
 
     def set_target(self, positions_rad: FloatArray, period_s: float) -> None:
         """Start a new control period towards ``positions_rad``, reached at its end."""
         self.previous = self.target
-        self.target = np.asarray(positions_rad, dtype=float)
+        self.target = np.ascontiguousarray(positions_rad, dtype=float)
         self.velocity_reference = (self.target - self.previous) / period_s
 
     def torques(self, data: mujoco.MjData, fraction: float) -> FloatArray:
         """Servo torques at ``fraction`` of the control period, from the current state [N·m]."""
-        reference = self.previous + fraction * (self.target - self.previous)
-        torque = self.kp * (reference - data.qpos[self.qpos_index])
-        torque += self.kd * (self.velocity_reference - data.qvel[self.dof_index])
-        return np.asarray(np.clip(torque, -self.limit, self.limit), dtype=float)
+        torque = np.zeros(self.kp.size)
+        self._law(data, fraction, torque, self._all)
+        return torque
 
     def apply(self, data: mujoco.MjData, fraction: float) -> None:
         """Write the servo torques to the motor actuators."""
-        data.ctrl[self.actuator_index] = self.torques(data, fraction)
+        self._law(data, fraction, data.ctrl, self.actuator_index)
+
+    def _law(
+        self, data: mujoco.MjData, fraction: float, out: FloatArray, out_index: IntArray
+    ) -> None:
+        servo_torques(
+            self.previous,
+            self.target,
+            self.velocity_reference,
+            float(fraction),
+            self.kp,
+            self.kd,
+            self.limit,
+            data.qpos,
+            data.qvel,
+            self.qpos_index,
+            self.dof_index,
+            out,
+            out_index,
+        )

@@ -67,6 +67,7 @@ class MujocoPlant:
         self.truth = self._new_truth_log()
         self.device_truth = self._new_device_log()
         self.record_truth = record_truth
+        self._evaluated = False
         self._substeps = scene.config.substeps
         self.servo = JointServo(
             scene.kp,
@@ -152,7 +153,7 @@ class MujocoPlant:
         mujoco.mj_kinematics(self.model, self.data)
         for device in self.scene.devices:
             device.reset(self.data)
-        mujoco.mj_forward(self.model, self.data)
+        self._forward()
         if settle_s > 0:
             self._settle(settle_s)
         self.noise.reset()
@@ -163,18 +164,30 @@ class MujocoPlant:
         """One physics step, the servos at ``fraction`` of the control period.
 
         The devices' forces act on the state the step starts from (``mj_step1``, then
-        ``mj_step2``).
+        ``mj_step2``). Right after ``mj_forward`` (a reading), that state's positions and
+        velocities are evaluated already, and ``mj_step1`` would compute the same numbers
+        again: the step then starts at ``mj_step2`` (``mj_step`` is ``mj_step1`` then
+        ``mj_step2``, and ``mj_forward`` the stages of both before integrating).
         """
         model, data, devices = self.model, self.data, self.scene.devices
         self.servo.apply(data, fraction)
+        evaluated, self._evaluated = self._evaluated, False
         if devices:
-            mujoco.mj_step1(model, data)
+            if not evaluated:
+                mujoco.mj_step1(model, data)
             data.qfrc_applied[:] = 0.0
             for device in devices:
                 device.step(data, model.opt.timestep)
             mujoco.mj_step2(model, data)
+        elif evaluated:
+            mujoco.mj_step2(model, data)
         else:
             mujoco.mj_step(model, data)
+
+    def _forward(self) -> None:
+        """``mj_forward``: every derived quantity and sensor at the current state."""
+        mujoco.mj_forward(self.model, self.data)
+        self._evaluated = True
 
     def _settle(self, duration_s: float) -> None:
         """Step the world for ``duration_s``, the servos holding their targets, unlogged.
@@ -187,7 +200,7 @@ class MujocoPlant:
         for _ in range(steps):
             self._physics_step(1.0)
         data.time = 0.0
-        mujoco.mj_forward(model, data)
+        self._forward()
         if not np.all(np.isfinite(data.qpos)):
             raise SimulationError(
                 "the start posture diverged while settling",
@@ -249,7 +262,7 @@ class MujocoPlant:
                         row[start : start + values.size] = values
                         start += values.size
         # Bring sensors and derived quantities to the state reached, so that read() reports now.
-        mujoco.mj_forward(self.model, self.data)
+        self._forward()
         if not np.all(np.isfinite(self.data.qpos)):
             said = last_warning()
             raise SimulationError(

@@ -194,6 +194,21 @@ def hinge_drive_forces(
         forces[s, 2] = n2 * share
 
 
+@njit(cache=True, inline="always")
+def _dot_skipping_zeros(
+    x0: float, x1: float, x2: float, v: FloatArray
+) -> float:  # pragma: no cover - compiled
+    """``x · v`` summed as MuJoCo's ``mju_mulMatTVec`` sums it: a zero of ``v`` adds nothing."""
+    total = 0.0
+    if v[0] != 0.0:
+        total += x0 * v[0]
+    if v[1] != 0.0:
+        total += x1 * v[1]
+    if v[2] != 0.0:
+        total += x2 * v[2]
+    return total
+
+
 @njit(cache=True)
 def add_point_wrench(
     qfrc: FloatArray,
@@ -232,22 +247,8 @@ def add_point_wrench(
         p0 = cdof[i, 3] + (w1 * o2 - w2 * o1)
         p1 = cdof[i, 4] + (w2 * o0 - w0 * o2)
         p2 = cdof[i, 5] + (w0 * o1 - w1 * o0)
-        linear = 0.0
-        if force[0] != 0.0:
-            linear += p0 * force[0]
-        if force[1] != 0.0:
-            linear += p1 * force[1]
-        if force[2] != 0.0:
-            linear += p2 * force[2]
-        angular = 0.0
-        if moment[0] != 0.0:
-            angular += w0 * moment[0]
-        if moment[1] != 0.0:
-            angular += w1 * moment[1]
-        if moment[2] != 0.0:
-            angular += w2 * moment[2]
-        qfrc[i] += linear
-        qfrc[i] += angular
+        qfrc[i] += _dot_skipping_zeros(p0, p1, p2, force)
+        qfrc[i] += _dot_skipping_zeros(w0, w1, w2, moment)
 
 
 @njit(cache=True)

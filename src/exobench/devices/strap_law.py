@@ -1,10 +1,12 @@
 """The lumbar frame's strap and hinge-drive arithmetic, compiled: it runs every physics step.
 
-`LumbarFrameMechanism` gathers MuJoCo's arrays and applies what these functions return; the
-functions do the arithmetic in machine code (Numba), where in Python each 3-vector operation
-costs more than the physics step itself. Every operation is written in the order of the
-reference formulas (the docstrings), so that the results are the same doubles as the plain
-Python arithmetic they replace (Numba contracts no multiply-add unless asked for fast math).
+`LumbarFrameMechanism.apply_forces` hands MuJoCo's arrays to `lumbar_frame_forces`, which
+computes the straps' and the hinge drive's forces and adds their generalized forces to
+``qfrc_applied`` in machine code (Numba): in Python each 3-vector operation costs more than the
+arithmetic, and this runs every physics step. Every operation is written in the order of the
+Python it replaced, and the generalized forces are summed as MuJoCo's ``mj_applyFT`` sums them,
+so that the simulation is the same doubles (Numba contracts no multiply-add unless asked for
+fast math).
 """
 
 from __future__ import annotations

@@ -228,7 +228,6 @@ class LumbarFrameMechanism:
             )
             for cfg in configs
         ]
-        self._scaled_gains = list(self._gains)
         self._all_sites = np.concatenate([self._robot_sites, self._device_sites])
         self._all_bodies = np.concatenate([self._robot_bodies, self._device_bodies])
         self._all_roots = model.body_rootid[self._all_bodies]
@@ -251,7 +250,7 @@ class LumbarFrameMechanism:
         )
         self._chains = dof_chains(model)
         self._body_rootid = np.asarray(model.body_rootid, dtype=np.int64)
-        self._gain_table = np.array(self._scaled_gains, dtype=float)
+        self._gain_table = np.array(self._gains, dtype=float)
         self._wrenches = np.zeros((len(self._groups), 3, 3))
         self._drive_forces = np.zeros((len(SIDES), 3))
         self._robot_qfrc = np.zeros(model.nv)
@@ -303,13 +302,11 @@ class LumbarFrameMechanism:
         """
         i = self.attachment_names.index(name)
         k, c, dk, dc = self._gains[i]
-        self._scaled_gains[i] = (share * k, share * c, share * dk, share * dc)
-        self._gain_table[i] = self._scaled_gains[i]
+        self._gain_table[i] = (share * k, share * c, share * dk, share * dc)
 
     def restore_attachments(self) -> None:
         """Every strap at its own stiffness and damping again."""
-        self._scaled_gains = list(self._gains)
-        self._gain_table = np.array(self._scaled_gains, dtype=float)
+        self._gain_table = np.array(self._gains, dtype=float)
 
     def hinge_angles(self, data: mujoco.MjData) -> FloatArray:
         """Flexion angle of each hinge, right then left [rad]."""

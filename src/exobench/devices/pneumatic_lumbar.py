@@ -70,25 +70,20 @@ class MuscleGeometry:
 
     def moment_arm(self, angle_rad: float) -> float:
         """``dL/dφ`` [m]."""
-        a = angle_rad - self.gamma
-        tip_x, tip_z = self.lever_tip(angle_rad)
-        span_x, span_z = self.anchor[0] - tip_x, self.anchor[1] - tip_z
-        rate_x, rate_z = self.r * math.sin(a), -self.r * math.cos(a)
-        return -(span_x * rate_x + span_z * rate_z) / math.hypot(span_x, span_z)
-
-    def contraction_and_moment_arm(self, angle_rad: float) -> tuple[float, float]:
-        """`contraction` and `moment_arm` at once (the same numbers, one lever tip)."""
-        a = angle_rad - self.gamma
-        r = self.r
-        tip_x, tip_z = -r * math.cos(a), -r * math.sin(a)
-        span_x, span_z = self.anchor[0] - tip_x, self.anchor[1] - tip_z
-        length = math.hypot(span_x, span_z)
-        rate_x, rate_z = r * math.sin(a), -r * math.cos(a)
-        return 1.0 - length / self.rest_length_m, -(span_x * rate_x + span_z * rate_z) / length
+        return self.contraction_and_moment_arm(angle_rad)[1]
 
     def contraction(self, angle_rad: float) -> float:
         """``ε(φ) = (L₀ − L(φ)) / L₀`` [-]."""
-        return 1.0 - self.length(angle_rad) / self.rest_length_m
+        return self.contraction_and_moment_arm(angle_rad)[0]
+
+    def contraction_and_moment_arm(self, angle_rad: float) -> tuple[float, float]:
+        """`contraction` and `moment_arm` from one lever tip (every physics step needs both)."""
+        a = angle_rad - self.gamma
+        tip_x, tip_z = self.lever_tip(angle_rad)
+        span_x, span_z = self.anchor[0] - tip_x, self.anchor[1] - tip_z
+        length = math.hypot(span_x, span_z)
+        rate_x, rate_z = self.r * math.sin(a), -self.r * math.cos(a)
+        return 1.0 - length / self.rest_length_m, -(span_x * rate_x + span_z * rate_z) / length
 
 
 class PneumaticLumbarDevice(SimulatedDevice):

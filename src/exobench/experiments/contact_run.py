@@ -51,6 +51,7 @@ from exobench.robot.model import RobotModel
 from exobench.robot.robot_config import RobotConfig
 from exobench.robot.standing_posture import solve_standing_posture
 from exobench.sim.config import SimConfig
+from exobench.sim.device import device_truth_prefix
 
 FloatArray = NDArray[np.float64]
 
@@ -539,10 +540,10 @@ def device_contact_truths(
     truth = run.device_truth
     columns = list(run.device_columns)
     rows = np.clip(np.searchsorted(truth[:, 0], times), 0, truth.shape[0] - 1)
-    model, data = robot.pinocchio, robot.create_data()
-    found = []
-    for device in run.plant.scene.devices:
-        prefix = "" if len(run.plant.scene.devices) == 1 else f"{device.name}_"
+    devices = run.plant.scene.devices
+    contacts: list[tuple[str, FloatArray, FloatArray]] = []  # link, force, point in the link
+    for device in devices:
+        prefix = device_truth_prefix(device, devices)
         by_link: dict[str, list[tuple[str, FloatArray]]] = {}
         for stem, link, point in device.contact_columns:
             by_link.setdefault(link, []).append((stem, point))
@@ -551,14 +552,19 @@ def device_contact_truths(
             for stem, _ in anchors:
                 index = np.array([columns.index(f"{prefix}{stem}_f{a}_N") for a in "xyz"])
                 force += truth[np.ix_(rows, index)]
-            local = np.mean([p for _, p in anchors], axis=0)
-            frame = robot.frame_id(link)
-            points = np.empty((times.size, 3))
-            for k, estimate in enumerate(estimates):
-                pin.framesForwardKinematics(model, data, estimate.q)
-                points[k] = data.oMf[frame].act(local)
-            found.append(ProbeTruth(f"device_{link}", link, force, points))
-    return found
+            contacts.append((link, force, np.mean([p for _, p in anchors], axis=0)))
+    # Each estimate's configuration placed once for every link.
+    model, data = robot.pinocchio, robot.create_data()
+    frames = [robot.frame_id(link) for link, _, _ in contacts]
+    points = np.empty((len(contacts), times.size, 3))
+    for k, estimate in enumerate(estimates):
+        pin.framesForwardKinematics(model, data, estimate.q)
+        for c, (frame, (_, _, local)) in enumerate(zip(frames, contacts, strict=True)):
+            points[c, k] = data.oMf[frame].act(local)
+    return [
+        ProbeTruth(f"device_{link}", link, force, points[c])
+        for c, (link, force, _) in enumerate(contacts)
+    ]
 
 
 def write_contact_table(

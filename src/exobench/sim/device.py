@@ -9,6 +9,7 @@ to its actuators alone, and its internal state.
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 import mujoco
@@ -31,6 +32,11 @@ def robot_force_columns(robot: RobotModel, prefix: str) -> list[str]:
         columns += [f"{prefix}_base_m{a}_Nm" for a in "xyz"]
     columns += [f"{prefix}_{name}_Nm" for name in robot.joint_names]
     return columns
+
+
+def device_truth_prefix(device: SimulatedDevice, devices: Sequence[SimulatedDevice]) -> str:
+    """The prefix of ``device``'s columns in a plant's device log: none when it is alone."""
+    return "" if len(devices) == 1 else f"{device.name}_"
 
 
 class SimulatedDevice(ABC):

@@ -77,7 +77,6 @@ class JointServo:
         self.qpos_index, self.dof_index, self.actuator_index = (
             np.ascontiguousarray(a, np.int64) for a in (qpos_index, dof_index, actuator_index)
         )
-        self._all = np.arange(self.kp.size)
         self.previous = np.zeros(kp.size)
         self.target = np.zeros(kp.size)
         self.velocity_reference = np.zeros(kp.size)
@@ -94,19 +93,8 @@ class JointServo:
         self.target = np.ascontiguousarray(positions_rad, dtype=float)
         self.velocity_reference = (self.target - self.previous) / period_s
 
-    def torques(self, data: mujoco.MjData, fraction: float) -> FloatArray:
-        """Servo torques at ``fraction`` of the control period, from the current state [N·m]."""
-        torque = np.zeros(self.kp.size)
-        self._law(data, fraction, torque, self._all)
-        return torque
-
     def apply(self, data: mujoco.MjData, fraction: float) -> None:
-        """Write the servo torques to the motor actuators."""
-        self._law(data, fraction, data.ctrl, self.actuator_index)
-
-    def _law(
-        self, data: mujoco.MjData, fraction: float, out: FloatArray, out_index: IntArray
-    ) -> None:
+        """Write the servo torques at ``fraction`` of the control period to the motors."""
         servo_torques(
             self.previous,
             self.target,
@@ -119,6 +107,6 @@ class JointServo:
             data.qvel,
             self.qpos_index,
             self.dof_index,
-            out,
-            out_index,
+            data.ctrl,
+            self.actuator_index,
         )

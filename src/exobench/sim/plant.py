@@ -12,6 +12,7 @@ from exobench.robot.floating_base import configuration_with_foot_fixed
 from exobench.robot.interface import JointCommand, Sensors, Wrench
 from exobench.robot.model import RobotModel
 from exobench.robot.standing_torques import standing_joint_torques
+from exobench.sim.device import device_truth_prefix
 from exobench.sim.ground_truth import GroundTruthLog, RowLog
 from exobench.sim.joint_servo import JointServo
 from exobench.sim.mujoco_messages import last_warning, route_mujoco_warnings
@@ -100,7 +101,7 @@ class MujocoPlant:
     def _new_device_log(self) -> RowLog:
         columns: list[str] = ["time_s"]
         for device in self.scene.devices:
-            prefix = "" if len(self.scene.devices) == 1 else f"{device.name}_"
+            prefix = device_truth_prefix(device, self.scene.devices)
             columns += [prefix + c for c in device.truth_columns]
         return RowLog(columns)
 

@@ -149,6 +149,10 @@ def test_bench_writes_the_figures(tmp_path, capsys):
         "evaluation_realtime_factor",
         "overhead_ratio",
         "overhead_ratio_per_physics_step",
+        "campaign_points_per_hour_1",
+        "campaign_points_per_hour_2",
+        "campaign_speedup_2_workers",
+        "campaign_worker_peak_rss_MiB",
     ):
         assert figures[key] > 0
     # Step 1 and three replays, credited two steps: the ratio is at least twice the loop's own.

@@ -15,9 +15,14 @@ import pinocchio as pin
 from threadpoolctl import threadpool_limits
 
 from exobench import __version__
+from exobench.campaign.config import CampaignAxis, CampaignConfig
+from exobench.campaign.ray_cluster import require_ray
+from exobench.campaign.results import require_pyarrow
+from exobench.campaign.run_campaign import run_campaign
 from exobench.devices import PneumaticLumbarConfig
 from exobench.devices.schedule import parse_schedule
-from exobench.evaluation.config import EvaluationConfig
+from exobench.errors import OptionalDependencyError
+from exobench.evaluation.config import ConditionConfig, EvaluationConfig
 from exobench.evaluation.evaluate import run_evaluation
 from exobench.evaluation.protocol import run_condition
 from exobench.experiments.hold import run_hold
@@ -28,6 +33,7 @@ from exobench.experiments.stand import StandConfig, run_stand
 from exobench.motion.vector_field import VectorField
 from exobench.robot.model import load_robot_model
 from exobench.robot.standing_posture import solve_standing_posture
+from exobench.sim.config import NoiseConfig, SimConfig
 from exobench.sim.plant import MujocoPlant
 from exobench.sim.scene import build_scene
 
@@ -288,6 +294,80 @@ def contact_step_us() -> dict[str, float]:
     }
 
 
+def bench_campaign(points: int = 6) -> CampaignConfig:
+    """The campaign `campaign_points_per_hour` runs: the 4 kg lift of 9 s, seeds as points.
+
+    Torque noise on, so that each seed is its own evaluation; one replay (no corrections), no
+    rendering and no per-point report, so that the figure takes about a minute and what is
+    timed is the evaluations and the campaign's own work.
+    """
+    base = EvaluationConfig(
+        duration_s=9.0,
+        render=False,
+        replay_corrections=0,
+        conditions=(ConditionConfig(name="4kg", load_kg=4.0, target_pressure_MPa=0.3),),
+        sim=SimConfig(noise=NoiseConfig(joint_torque_Nm=1.0)),
+    )
+    axis = CampaignAxis(
+        name="seed", path="sim.noise.seed", values=tuple(range(1, points + 1)), replicate=True
+    )
+    return CampaignConfig(name="bench", base=base, axes=(axis,), point_reports=False)
+
+
+def campaign_points_per_hour(points: int = 6) -> dict[str, Any]:
+    """Campaign throughput on a local Ray instance with 1 and with 2 workers.
+
+    The same `bench_campaign` twice, into fresh folders. ``campaign_points_per_hour_*`` is the
+    throughput with the workers warm (`steady_points_per_hour`: each worker's first point, which
+    pays its start, left out), what a campaign of many points sees; ``..._with_start_*`` counts
+    every point from the first task's submission (Ray's own start left out).
+
+    Returns:
+        ``campaign_points_per_hour_1`` and ``_2``, ``campaign_speedup_2_workers`` (their ratio),
+        ``campaign_points_per_hour_with_start_1`` and ``_2``,
+        ``campaign_busy_fraction_2`` (the points' own wall time over the 2 workers' time: below
+        1 where Ray or the driver keeps a worker waiting; the speedup can stay below 2 with it
+        near 1 where two evaluations at once run slower on the machine itself) and
+        ``campaign_worker_peak_rss_MiB`` (the largest worker's peak resident memory); None for
+        each, and ``campaign_skipped`` saying why, without Ray.
+    """
+    try:
+        require_ray()
+        require_pyarrow()
+    except OptionalDependencyError as error:
+        return {
+            "campaign_points_per_hour_1": None,
+            "campaign_points_per_hour_2": None,
+            "campaign_speedup_2_workers": None,
+            "campaign_points_per_hour_with_start_1": None,
+            "campaign_points_per_hour_with_start_2": None,
+            "campaign_busy_fraction_2": None,
+            "campaign_worker_peak_rss_MiB": None,
+            "campaign_skipped": error.one_line(),
+        }
+    rates, started, busy, peaks = {}, {}, {}, []
+    config = bench_campaign(points)
+    with tempfile.TemporaryDirectory(prefix="exobench-bench-") as tmp:
+        for workers in (1, 2):
+            summary = run_campaign(
+                config, Path(tmp) / f"workers{workers}", workers=workers, show_progress=False
+            )
+            run = summary["this_run"]
+            rates[workers] = float(run["steady_points_per_hour"])
+            started[workers] = float(run["points_per_hour"])
+            busy[workers] = float(run["busy_s"]) / (workers * float(run["points_wall_s"]))
+            peaks.append(float(run["peak_rss_MiB"]))
+    return {
+        "campaign_points_per_hour_1": rates[1],
+        "campaign_points_per_hour_2": rates[2],
+        "campaign_speedup_2_workers": rates[2] / rates[1],
+        "campaign_points_per_hour_with_start_1": started[1],
+        "campaign_points_per_hour_with_start_2": started[2],
+        "campaign_busy_fraction_2": busy[2],
+        "campaign_worker_peak_rss_MiB": max(peaks),
+    }
+
+
 def run_bench() -> dict[str, Any]:
     """All figures, with the machine they were measured on."""
     return {
@@ -310,4 +390,5 @@ def run_bench() -> dict[str, Any]:
         **contact_step_us(),
         **overhead_figures(),
         **demo_timing(),
+        **campaign_points_per_hour(),
     }

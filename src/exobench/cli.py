@@ -349,6 +349,51 @@ def _cmd_contact_sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_campaign(args: argparse.Namespace) -> int:
+    from exobench.campaign.config import CampaignConfig
+    from exobench.campaign.run_campaign import run_campaign
+    from exobench.io.config_file import load_config
+
+    _check_workers(args.workers)
+    if args.workers is not None and (args.address or os.environ.get("RAY_ADDRESS")):
+        raise ConfigError(
+            "--workers sets the CPUs of a local Ray instance; a cluster (--address or "
+            "RAY_ADDRESS) offers its own",
+            hint="leave --workers out, or run without --address",
+        )
+    config = load_config(CampaignConfig, args.config)
+    try:
+        summary = run_campaign(
+            config,
+            args.out,
+            source_folder=args.config.parent,
+            address=args.address,
+            workers=args.workers,
+            retry_failed=args.retry_failed,
+            overwrite=args.overwrite,
+            show_progress=not args.quiet,
+            say=None if args.quiet else _say,
+        )
+    except (KeyboardInterrupt, Terminated) as stop:
+        what = "interrupted" if isinstance(stop, KeyboardInterrupt) else "terminated"
+        print(
+            f"exobench: {what}; the finished points are kept in {args.out}: the same command "
+            "resumes where it stopped",
+            file=sys.stderr,
+        )
+        return 130 if isinstance(stop, KeyboardInterrupt) else 143
+    print(
+        f"{summary['finished']} of {summary['points']} points finished, {summary['failed']} "
+        f"failed, {summary['ok_points']} with verdict ok"
+    )
+    rate = summary["this_run"]["points_per_hour"]
+    if rate is not None:
+        print(f"this run: {summary['this_run']['points_run']} points, {rate:.0f} points/hour")
+    print(f"results: {args.out / 'results.parquet'}")
+    print(f"report: {args.out / 'report.html'}")
+    return 0 if summary["failed"] == 0 else 1
+
+
 def _cmd_report(args: argparse.Namespace) -> int:
     from exobench.evaluation.evaluate import rebuild_report
 
@@ -384,6 +429,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
 
 def _cmd_config_schema(args: argparse.Namespace) -> int:
+    from exobench.campaign.config import CampaignConfig
     from exobench.evaluation.config import EvaluationConfig
     from exobench.evaluation.validation import ValidationConfig
     from exobench.experiments.calibration import CalibrationConfig
@@ -403,6 +449,7 @@ def _cmd_config_schema(args: argparse.Namespace) -> int:
         "calibrate": CalibrationConfig,
         "contact": ContactScenarioConfig,
         "contact-sweep": ContactSweepConfig,
+        "campaign": CampaignConfig,
     }
     print(json.dumps(schemas[args.experiment].model_json_schema(), indent=2))
     return 0
@@ -784,6 +831,33 @@ def build_parser() -> argparse.ArgumentParser:
     chain.add_argument("--quiet", action="store_true", help="no progress lines")
     chain.set_defaults(handler=_cmd_chain)
 
+    campaign = commands.add_parser(
+        "campaign",
+        help="many evaluations over a grid or list of settings, on Ray; resumable",
+        description="Run every point of a campaign (a base evaluation varied along axes: see "
+        "config-schema campaign and examples/campaign_devices.yaml) as a Ray task: a local "
+        "instance on this machine's cores, or the cluster at --address / RAY_ADDRESS. Each "
+        "point is an evaluation run directory under OUT/points/<id>/; a stopped campaign "
+        "resumes with the same command. Writes results.parquet, results.csv, "
+        "campaign_summary.json and report.html. Exit code 1 if a point failed.",
+    )
+    campaign.add_argument("config", type=Path, help="the campaign (YAML)")
+    campaign.add_argument("--out", type=Path, required=True, help="the campaign's folder")
+    campaign.add_argument(
+        "--address", help="a Ray cluster to run on (host:port or auto; default RAY_ADDRESS)"
+    )
+    campaign.add_argument(
+        "--workers", type=int, help="CPUs of the local Ray instance (default: every core)"
+    )
+    campaign.add_argument(
+        "--retry-failed", action="store_true", help="run the points that failed before again"
+    )
+    campaign.add_argument(
+        "--overwrite", action="store_true", help="replace OUT if it holds another campaign"
+    )
+    campaign.add_argument("--quiet", action="store_true", help="no progress bar")
+    campaign.set_defaults(handler=_cmd_campaign)
+
     report = commands.add_parser("report", help="rebuild the HTML report of an evaluation")
     report.add_argument("folder", type=Path, help="the evaluation's run directory")
     report.set_defaults(handler=_cmd_report)
@@ -806,6 +880,7 @@ def build_parser() -> argparse.ArgumentParser:
             "calibrate",
             "contact",
             "contact-sweep",
+            "campaign",
         ],
     )
     schema.set_defaults(handler=_cmd_config_schema)

@@ -110,6 +110,10 @@ class OptionalDependencyError(ExobenchError):
     """An optional part is asked for but its extra is not installed (OpenSim, ...)."""
 
 
+class ClusterError(ExobenchError):
+    """The Ray cluster a campaign runs on cannot be reached or started."""
+
+
 class OpenSimError(ExobenchError):
     """An OpenSim tool (IK, ID) failed or wrote no result."""
 

@@ -1,12 +1,7 @@
 """The evaluation end to end: the demo, the report in a browser, verdicts, atomicity."""
 
 import json
-import os
-import re
-import shutil
-import subprocess
 from dataclasses import replace
-from pathlib import Path
 
 import pytest
 
@@ -14,10 +9,9 @@ from exobench.cli import main
 from exobench.evaluation import evaluate as evaluation
 from exobench.evaluation.config import ConditionConfig, EvaluationConfig
 from exobench.evaluation.evaluate import run_evaluation
+from tests.browser import open_report
 from tests.rendering import check_rendered
 
-REQUIRE_BROWSER_ENV = "EXOBENCH_REQUIRE_BROWSER"
-ARTIFACTS_ENV = "EXOBENCH_ARTIFACT_DIR"
 KEYS = ("mean_Nm", "peak_Nm", "truth_rms_error_pct", "truth_peak_error_pct")
 
 
@@ -27,16 +21,6 @@ def _short(**kwargs):
         conditions=kwargs.pop("conditions", (ConditionConfig(name="4kg", load_kg=4.0),)),
         **kwargs,
     )
-
-
-def _browser():
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        found = shutil.which(name)
-        if found:
-            return found
-    if os.environ.get(REQUIRE_BROWSER_ENV):
-        pytest.fail(f"{REQUIRE_BROWSER_ENV} is set but no Chromium is installed")
-    pytest.skip("no Chromium here (Debian package chromium)")
 
 
 @pytest.mark.slow
@@ -74,53 +58,12 @@ def test_demo_gives_every_figure_for_both_loads(tmp_path):
 
 @pytest.mark.slow
 def test_report_opens_in_a_browser_with_every_figure(tmp_path):
-    browser = _browser()
     out = tmp_path / "evaluation"
     summary = run_evaluation(_short(), out, show_progress=False)
     strip = summary.conditions["4kg"].facts.rendered
     assert strip is not None
     check_rendered(out / "conditions" / "4kg" / "strip.png", strip.strip, strip.strip_skipped)
-    report = out / "report.html"
-    flags = [
-        "--headless",
-        "--no-sandbox",
-        "--disable-gpu",
-        "--disable-quic",
-        "--no-first-run",
-        "--disable-background-networking",
-        "--disable-component-update",
-        "--disable-sync",
-        f"--user-data-dir={tmp_path / 'profile'}",
-        "--enable-logging=stderr",
-        "--v=0",
-        "--virtual-time-budget=5000",
-    ]
-    dom = subprocess.run(
-        [browser, *flags, "--dump-dom", report.as_uri()],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
-    assert dom.returncode == 0, dom.stderr[-2000:]
-    figures = re.search(r'data-figures="(\d+)"', dom.stdout)
-    loaded = re.search(r'data-figures-loaded="(\d+)"', dom.stdout)
-    assert figures and loaded, "the report's load script did not run"
-    assert int(figures.group(1)) >= 5
-    assert loaded.group(1) == figures.group(1)
-    console = [line for line in dom.stderr.splitlines() if ":CONSOLE" in line]
-    assert not [line for line in console if "rror" in line or "Uncaught" in line], console
-    shot = tmp_path / "report.png"
-    subprocess.run(
-        [browser, *flags, "--window-size=1200,2400", f"--screenshot={shot}", report.as_uri()],
-        capture_output=True,
-        timeout=120,
-        check=True,
-    )
-    assert shot.is_file() and shot.stat().st_size > 20000
-    if os.environ.get(ARTIFACTS_ENV):
-        target = Path(os.environ[ARTIFACTS_ENV])
-        target.mkdir(parents=True, exist_ok=True)
-        shutil.copy(shot, target / "report.png")
+    assert open_report(out / "report.html", tmp_path, screenshot="report.png") >= 5
 
 
 @pytest.mark.slow

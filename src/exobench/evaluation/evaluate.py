@@ -169,6 +169,7 @@ def run_evaluation(
     overwrite: bool = False,
     show_progress: bool = True,
     workers: int | None = None,
+    report: bool = True,
 ) -> EvaluationSummary:
     """Run the protocol for every condition and write the run directory and its report.
 
@@ -179,6 +180,7 @@ def run_evaluation(
         show_progress: Show progress bars.
         workers: Processes for the conditions (None: one per core, at most one per condition;
             1: this process). The tables do not depend on it.
+        report: Build ``report.html`` and its figures (``exobench report`` builds it later).
 
     Returns:
         The summary (also ``summary.json``).
@@ -190,7 +192,8 @@ def run_evaluation(
         summary = analyse(partial, config, facts).timed(time.perf_counter() - start)
         write_json(partial / "summary.json", summary.as_json())
         write_performance_indicators(partial, summary)
-        build_report(partial, condition_robot(config, config.conditions[0].load_kg))
+        if report:
+            build_report(partial, condition_robot(config, config.conditions[0].load_kg))
     return summary
 
 

@@ -209,6 +209,28 @@ def config_file_data(model: type[ConfigT], path: Path) -> dict[str, Any]:
     return data
 
 
+def absolute_paths(config: ConfigT, folder: Path) -> ConfigT:
+    """``config`` with each relative path it holds taken from ``folder``.
+
+    Args:
+        config: A validated config.
+        folder: The folder its relative paths are relative to.
+
+    Returns:
+        The same config where it holds no relative path, else one validated anew.
+    """
+    found = _relative_paths(config)
+    if not found:
+        return config
+    data = config.model_dump(mode="json")
+    for keys in found:
+        node: Any = data
+        for key in keys[:-1]:
+            node = node[key]
+        node[keys[-1]] = str(folder / node[keys[-1]])
+    return validate_config(type(config), data, str(folder))
+
+
 def load_config(model: type[ConfigT], path: Path) -> ConfigT:
     """Load and validate a YAML config file (relative paths: from the file's folder).
 

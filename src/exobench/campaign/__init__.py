@@ -1,0 +1,1 @@
+"""Campaigns: many evaluations over a grid or list of settings, run on Ray, resumable."""

@@ -184,3 +184,17 @@ def test_axis_levels_normalize():
     )
     (level,) = axis.levels()
     assert level.label == "passive" and level.settings == {"device": {"type": "passive-elastic"}}
+
+
+def test_a_level_label_written_as_a_number_is_that_label():
+    axis = CampaignAxis(
+        name="load",
+        path="conditions.0.load_kg",
+        values=({"label": 4, "value": 4.0}, {"label": "six", "value": 6.0}),
+    )
+    four, six = axis.levels()
+    assert four.label == "4" and four.column == 4.0 and six.column == "six"
+    with pytest.raises(ValueError, match="list or null needs a label"):
+        CampaignAxis(name="x", path="duration_s", values=(None,))
+    with pytest.raises(ValueError, match="label"):
+        CampaignAxis(name="x", path="motion.trajectory", values=("a file with spaces.csv",))

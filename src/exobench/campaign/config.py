@@ -39,8 +39,8 @@ class AxisLevel:
     Attributes:
         label: Its short name.
         settings: The dotted paths it sets and their values.
-        column: What ``results.parquet`` holds for it: the value where it is a number, a string
-            or a yes/no; else the label (as a number where it reads as one: ``"4"``).
+        column: What ``results.parquet`` holds for it: a plain level's value (a number, a
+            string or a yes/no); else the label, as a number where it reads as one (``"4"``).
     """
 
     label: str
@@ -100,6 +100,7 @@ class CampaignAxis(StrictConfig):
         return [self._level(value) for value in self.values]
 
     def _level(self, value: Any) -> AxisLevel:
+        column: Any = None
         if isinstance(value, dict) and "set" in value:
             if set(value) != {"label", "set"} or not isinstance(value["set"], dict):
                 raise ValueError(
@@ -113,7 +114,6 @@ class CampaignAxis(StrictConfig):
                 if not isinstance(path, str) or not re.match(PATH_PATTERN, path):
                     raise ValueError(f"axis {self.name}: {path!r} is not a dotted path")
             label = value["label"]
-            column = _number_or_text(label)
         else:
             if self.path is None:
                 raise ValueError(
@@ -126,23 +126,26 @@ class CampaignAxis(StrictConfig):
                         f"axis {self.name}: a mapping level is {{label, value}} or "
                         f"{{label, set}}, not {sorted(value)}"
                     )
-                label, column, settings = (
-                    value["label"],
-                    value["label"],
-                    {self.path: value["value"]},
-                )
+                label, settings = value["label"], {self.path: value["value"]}
             elif _is_scalar(value):
                 if isinstance(value, float) and not math.isfinite(value):
                     raise ValueError(f"axis {self.name}: {value} is not a finite number")
-                label, column, settings = _scalar_label(value), value, {self.path: value}
+                label, settings, column = _scalar_label(value), {self.path: value}, value
             else:
                 raise ValueError(
-                    f"axis {self.name}: a level that is a list needs a label: {{label, value}}"
+                    f"axis {self.name}: a level that is a list or null needs a label: "
+                    "{label, value}"
                 )
+        # A label written as a number (`label: 4`) is the same label as "4".
+        if isinstance(label, int | float) and not isinstance(label, bool):
+            label = _scalar_label(label)
         if not isinstance(label, str) or not re.match(LABEL_PATTERN, label):
             raise ValueError(
-                f"axis {self.name}: label {label!r} must be 1-40 letters, digits or _.+-"
+                f"axis {self.name}: label {label!r} must be 1-40 letters, digits or _.+- "
+                "(give a long or spaced value as {label, value})"
             )
+        if column is None:
+            column = _number_or_text(label)
         return AxisLevel(label=label, settings=dict(settings), column=column)
 
 

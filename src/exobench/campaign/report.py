@@ -83,34 +83,22 @@ def build_campaign_report(
         entry["label"] = group_label(
             tuple(entry["levels"].values()), factors, entry["condition"] if by_condition else None
         )
-    points = []
-    seen: set[str] = set()
+    by_point: dict[str, list[dict[str, Any]]] = {}
     for row in rows:
-        if row["point_id"] in seen:
-            continue
-        seen.add(row["point_id"])
-        whole = next(
-            (
-                r
-                for r in rows
-                if r["point_id"] == row["point_id"]
-                and r["joint"] == JOINT
-                and r["phase"] == WHOLE_MOTION
-            ),
-            None,
-        )
-        verdicts = sorted(
-            {r["verdict"] for r in rows if r["point_id"] == row["point_id"] and r["verdict"]}
-        )
+        by_point.setdefault(row["point_id"], []).append(row)
+    points = []
+    for point_id, own in by_point.items():
+        whole = next((r for r in own if r["joint"] == JOINT and r["phase"] == WHOLE_MOTION), None)
+        verdicts = sorted({r["verdict"] for r in own if r["verdict"]})
         points.append(
             {
-                "id": row["point_id"],
-                "levels": [str(row[axis.name]) for axis in config.axes],
-                "status": row["status"],
-                "verdict": "; ".join(verdicts) or row["failure"],
+                "id": point_id,
+                "levels": [str(own[0][axis.name]) for axis in config.axes],
+                "status": own[0]["status"],
+                "verdict": "; ".join(verdicts) or own[0]["failure"],
                 "mean": whole["mean_Nm"] if whole else None,
                 "error": whole["truth_rms_error_pct"] if whole else None,
-                "report": (folder / "points" / row["point_id"] / "report.html").is_file(),
+                "report": (folder / "points" / point_id / "report.html").is_file(),
             }
         )
     template = resources.files("exobench.campaign").joinpath(TEMPLATE).read_text("utf-8")

@@ -124,8 +124,8 @@ def require_pyarrow() -> Any:
 def write_results(rows: list[dict[str, Any]], parquet: Path, csv: Path) -> None:
     """Write the table as Parquet and as its CSV twin (each written beside, then renamed).
 
-    Columns keep one type each: an axis whose levels are all numbers is a float column, any
-    other a string column.
+    Columns keep one type each: an axis whose levels are all whole numbers is an integer
+    column, one whose levels are all numbers a float column, any other a string column.
     """
     require_pyarrow()
     import pyarrow
@@ -141,10 +141,10 @@ def write_results(rows: list[dict[str, Any]], parquet: Path, csv: Path) -> None:
     arrays = {}
     for key, values in columns.items():
         present = [v for v in values if v is not None]
-        numeric = present and all(
-            isinstance(v, int | float) and not isinstance(v, bool) for v in present
-        )
-        if numeric:
+        numbers = [isinstance(v, int | float) and not isinstance(v, bool) for v in present]
+        if present and all(numbers) and all(isinstance(v, int) for v in present):
+            arrays[key] = pyarrow.array(values, pyarrow.int64())
+        elif present and all(numbers):
             arrays[key] = pyarrow.array(
                 [float(v) if v is not None else None for v in values], pyarrow.float64()
             )

@@ -201,12 +201,17 @@ def config_file_data(model: type[ConfigT], path: Path) -> dict[str, Any]:
     """
     data = load_yaml_mapping(path)
     validated = validate_config(model, copy.deepcopy(data), str(path))
-    for keys in _relative_paths(validated):
+    _make_absolute(data, _relative_paths(validated), path.parent)
+    return data
+
+
+def _make_absolute(data: dict[str, Any], found: list[tuple[Any, ...]], folder: Path) -> None:
+    """Put ``folder`` before the relative paths of ``data`` at the keys ``found`` (in place)."""
+    for keys in found:
         node: Any = data
         for key in keys[:-1]:
             node = node[key]
-        node[keys[-1]] = str(path.parent / node[keys[-1]])
-    return data
+        node[keys[-1]] = str(folder / node[keys[-1]])
 
 
 def absolute_paths(config: ConfigT, folder: Path) -> ConfigT:
@@ -223,11 +228,7 @@ def absolute_paths(config: ConfigT, folder: Path) -> ConfigT:
     if not found:
         return config
     data = config.model_dump(mode="json")
-    for keys in found:
-        node: Any = data
-        for key in keys[:-1]:
-            node = node[key]
-        node[keys[-1]] = str(folder / node[keys[-1]])
+    _make_absolute(data, found, folder)
     return validate_config(type(config), data, str(folder))
 
 

@@ -12,7 +12,8 @@ import os
 from types import ModuleType
 from typing import Any
 
-from exobench.errors import ClusterError, OptionalDependencyError
+from exobench.errors import ClusterError
+from exobench.io.optional_module import import_optional
 
 
 def require_ray() -> ModuleType:
@@ -21,13 +22,9 @@ def require_ray() -> ModuleType:
     Raises:
         OptionalDependencyError: If Ray is not installed.
     """
-    try:
-        import ray
-    except ImportError:
-        raise OptionalDependencyError(
-            "campaigns run on Ray, which is not installed",
-            hint="pip install 'exobench[ray]'",
-        ) from None
+    ray: ModuleType = import_optional(
+        "ray", "campaigns run on Ray, which is not installed", "pip install 'exobench[ray]'"
+    )
     return ray
 
 

@@ -15,7 +15,7 @@ from typing import Any
 from exobench.campaign.campaign_folder import CampaignFolder
 from exobench.campaign.columns import FIGURES
 from exobench.campaign.point import CampaignPoint
-from exobench.errors import OptionalDependencyError
+from exobench.io.optional_module import import_optional
 
 WHOLE_MOTION = "motion"
 """``phase`` of the rows over the whole lift–hold–lower window."""
@@ -111,14 +111,11 @@ def require_pyarrow() -> Any:
     Raises:
         OptionalDependencyError: If it is not installed.
     """
-    try:
-        import pyarrow
-    except ImportError:
-        raise OptionalDependencyError(
-            "the campaign's results.parquet needs pyarrow, which is not installed",
-            hint="pip install 'exobench[ray]'",
-        ) from None
-    return pyarrow
+    return import_optional(
+        "pyarrow",
+        "the campaign's results.parquet needs pyarrow, which is not installed",
+        "pip install 'exobench[ray]'",
+    )
 
 
 def write_results(rows: list[dict[str, Any]], parquet: Path, csv: Path) -> None:

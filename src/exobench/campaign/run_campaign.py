@@ -239,7 +239,7 @@ def run_campaign(
         wall = time.perf_counter() - start
         rows = campaign_rows(folder, points)
         write_results(rows, out / "results.parquet", out / "results.csv")
-        summary = _summary(folder, config, points, unique, todo, wall, ends, cpus)
+        summary = _summary(folder, config, points, rows, todo, wall, ends, cpus)
         write_json(out / "campaign_summary.json", summary)
         build_campaign_report(out, config, rows, summary)
         folder.log({"event": "done", "run": run, "wall_s": round(wall, 3)})
@@ -250,32 +250,40 @@ def _summary(
     folder: CampaignFolder,
     config: CampaignConfig,
     points: list[CampaignPoint],
-    unique: list[CampaignPoint],
+    rows: list[dict[str, Any]],
     todo: list[CampaignPoint],
     wall: float,
     ends: list[float],
     cpus: int,
 ) -> dict[str, Any]:
-    failures = []
-    ok_points = 0
-    for point in unique:
-        failure = folder.failure(point.id)
-        if failure is not None and not folder.finished(point.id):
-            failures.append({"id": point.id, "title": point.title, "reason": failure["reason"]})
-        if folder.finished(point.id):
-            summary = json.loads((folder.point_dir(point.id) / "summary.json").read_text("utf-8"))
-            ok_points += int(summary.get("verdict") == "ok")
+    # The counts come from the table's rows, which hold each point's status, failure and
+    # verdicts already (`campaign_rows` read the folder once).
+    titles = {point.id: point.title for point in reversed(points)}
+    status: dict[str, str] = {}
+    failure: dict[str, str] = {}
+    all_ok: dict[str, bool] = {}
+    for row in rows:
+        point = row["point_id"]
+        status[point] = row["status"]
+        failure[point] = row["failure"]
+        all_ok[point] = all_ok.get(point, True) and row["verdict"] == "ok"
+    failures = [
+        {"id": point, "title": titles[point], "reason": failure[point]}
+        for point, state in status.items()
+        if state == "failed"
+    ]
+    finished = [point for point, state in status.items() if state == "done"]
     ran = [p for p in todo if folder.finished(p.id)]
     points_wall = max(ends, default=0.0)
     facts = [json.loads((folder.point_dir(p.id) / POINT_FILE).read_text("utf-8")) for p in ran]
     peaks = [float(fact["peak_rss_MiB"]) for fact in facts]
     return {
         "name": config.name,
-        "points": len(unique),
+        "points": len(status),
         "combinations": len(points),
-        "finished": sum(folder.finished(p.id) for p in unique),
+        "finished": len(finished),
         "failed": len(failures),
-        "ok_points": ok_points,
+        "ok_points": sum(all_ok[point] for point in finished),
         "failures": failures,
         "this_run": {
             "points_run": len(ran),

@@ -21,8 +21,9 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from exobench.errors import HumanModelError, OptionalDependencyError
+from exobench.errors import HumanModelError
 from exobench.human.body import HumanModel, HumanPointMass
+from exobench.io.optional_module import import_optional
 
 TRANSLATION_RANGE_M = 10.0
 """Range given to the unbounded translations (OpenSim coordinates need a finite range) [m]."""
@@ -34,13 +35,11 @@ def import_opensim() -> Any:
     Raises:
         OptionalDependencyError: OpenSim is not installed.
     """
-    try:
-        import opensim
-    except ImportError:
-        raise OptionalDependencyError(
-            "OpenSim is not installed",
-            hint="pip install 'exobench[opensim]' (the opensim wheel, Python 3.11–3.12)",
-        ) from None
+    opensim = import_optional(
+        "opensim",
+        "OpenSim is not installed",
+        "pip install 'exobench[opensim]' (the opensim wheel, Python 3.11–3.12)",
+    )
     # OpenSim logs every frame at info level and writes opensim.log in the working directory.
     opensim.Logger.setLevelString("warn")
     opensim.Logger.removeFileSink()

@@ -31,6 +31,7 @@ if TYPE_CHECKING:
     from exobench.sim.scene import Scene
 
 FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
 SIDES = ("right", "left")
 HINGE_AXIS = np.array([0.0, -1.0, 0.0])  # in the frame: positive rotation = flexion
 FRAME_RGBA = [0.18, 0.42, 0.78, 1.0]
@@ -308,6 +309,55 @@ class LumbarFrameMechanism:
         """Every strap at its own stiffness and damping again."""
         self._gain_table = np.array(self._gains, dtype=float)
 
+    @property
+    def gain_table(self) -> FloatArray:
+        """Each strap's ``(k, c, k_ax, c_ax)`` now (a slipping strap's scaled), a view."""
+        return self._gain_table
+
+    def kernel_ids(self) -> tuple[IntArray, ...]:
+        """The ids `pneumatic_lumbar_step` takes, in its order (after `bind`).
+
+        ``(chains, body_rootid, sites, bodies, roots, group_rows, group_bodies, drive_bodies,
+        cuff_sites, hinge_dofs, hinge_qpos, dof_index)``: `lumbar_frame_forces`'s, each hinge's
+        ``qpos`` address (right, left) and the robot joints' ``qvel`` addresses.
+        """
+        ids = (
+            self._chains,
+            self._body_rootid,
+            self._all_sites,
+            self._all_bodies,
+            self._all_roots,
+            self._group_rows,
+            self._group_bodies,
+            self._drive_bodies,
+            self._cuff_site_ids,
+            self._hinge_dofs,
+            np.array([self.hinge_qpos[s] for s in SIDES]),
+            self.scene.dof_index,
+        )
+        return tuple(np.ascontiguousarray(i, dtype=np.int64) for i in ids)
+
+    def kernel_outputs(self) -> tuple[FloatArray, ...]:
+        """The arrays `pneumatic_lumbar_step` writes: the mechanism's own (after `bind`).
+
+        ``(attachment_forces, attachment_points, wrenches, robot buffer, actuator buffer,
+        drive forces, robot_tau, actuator_tau)``.
+        """
+        return (*self._strap_outputs(), self._robot_tau, self._actuator_tau)
+
+    def _strap_outputs(
+        self,
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+        """The arrays `lumbar_frame_forces` writes, in its order."""
+        return (
+            self.attachment_forces,
+            self.attachment_points,
+            self._wrenches,
+            self._robot_qfrc,
+            self._actuator_qfrc,
+            self._drive_forces,
+        )
+
     def hinge_angles(self, data: mujoco.MjData) -> FloatArray:
         """Flexion angle of each hinge, right then left [rad]."""
         qpos = data.qpos
@@ -345,14 +395,7 @@ class LumbarFrameMechanism:
             self._cuff_site_ids,
             self._hinge_dofs,
             np.ascontiguousarray(torques, dtype=float),
-            (
-                self.attachment_forces,
-                self.attachment_points,
-                self._wrenches,
-                self._robot_qfrc,
-                self._actuator_qfrc,
-                self._drive_forces,
-            ),
+            self._strap_outputs(),
         )
         scene = self.scene
         for qfrc, out in (

@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import math
 
+from numba import njit
 
+
+@njit(cache=True)
 def mckibben_force(
     pressure_Pa: float, contraction: float, diameter_m: float, braid_angle_rad: float
 ) -> float:
@@ -21,6 +24,9 @@ def mckibben_force(
 
     Returns:
         The tension [N].
+
+    Compiled: the device's physics-step kernel (`pneumatic_kernel`) calls it, and Python calls
+    the same machine code, so both paths compute the same doubles.
     """
     if pressure_Pa <= 0.0:
         return 0.0

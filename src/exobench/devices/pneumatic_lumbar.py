@@ -18,12 +18,19 @@ from numpy.typing import NDArray
 from exobench.devices.config import PneumaticLumbarConfig
 from exobench.devices.faults import LeakFault, MuscleFailedFault, StrapSlipFault, ValveStuckFault
 from exobench.devices.lumbar_frame import SIDES, LumbarFrameMechanism
-from exobench.devices.mckibben import mckibben_force
+from exobench.devices.pneumatic_kernel import (
+    DeviceData,
+    MuscleParameters,
+    muscle_contraction_and_moment_arm,
+    pneumatic_lumbar_step,
+    pneumatic_substeps,
+)
 from exobench.devices.pressure import PressureDynamics
 from exobench.robot.model import RobotModel
 from exobench.sim.device import SimulatedDevice
 
 if TYPE_CHECKING:
+    from exobench.sim.physics_substeps import PeriodArguments
     from exobench.sim.scene import Scene
 
 FloatArray = NDArray[np.float64]
@@ -76,14 +83,18 @@ class MuscleGeometry:
         """``ε(φ) = (L₀ − L(φ)) / L₀`` [-]."""
         return self.contraction_and_moment_arm(angle_rad)[0]
 
+    @property
+    def parameters(self) -> tuple[float, float, float, float, float]:
+        """``(r, γ, A_x, A_z, L₀)``, as `muscle_contraction_and_moment_arm` takes them."""
+        return (self.r, self.gamma, self.anchor[0], self.anchor[1], self.rest_length_m)
+
     def contraction_and_moment_arm(self, angle_rad: float) -> tuple[float, float]:
-        """`contraction` and `moment_arm` from one lever tip (every physics step needs both)."""
-        a = angle_rad - self.gamma
-        tip_x, tip_z = self.lever_tip(angle_rad)
-        span_x, span_z = self.anchor[0] - tip_x, self.anchor[1] - tip_z
-        length = math.hypot(span_x, span_z)
-        rate_x, rate_z = self.r * math.sin(a), -self.r * math.cos(a)
-        return 1.0 - length / self.rest_length_m, -(span_x * rate_x + span_z * rate_z) / length
+        """`contraction` and `moment_arm` from one lever tip (every physics step needs both).
+
+        The device's compiled law (`muscle_contraction_and_moment_arm`), so that this and the
+        physics step compute the same doubles.
+        """
+        return muscle_contraction_and_moment_arm(float(angle_rad), self.parameters)
 
 
 class PneumaticLumbarDevice(SimulatedDevice):
@@ -95,6 +106,7 @@ class PneumaticLumbarDevice(SimulatedDevice):
     """
 
     name = "pneumatic-lumbar"
+    runs_compiled_periods = True
 
     def __init__(self, robot: RobotModel, config: PneumaticLumbarConfig) -> None:
         super().__init__(robot)
@@ -112,11 +124,31 @@ class PneumaticLumbarDevice(SimulatedDevice):
             config.vent_time_constant_s,
         )
         self.valve_open = False
-        self.acting_pressure_Pa = 0.0
+        self._acting = np.zeros(1)
         self.muscle_forces = np.zeros(2)
         self.hinge_torques = np.zeros(2)
         self.angles = np.zeros(2)
-        self.contractions = [0.0, 0.0]
+        self.contractions = np.zeros(2)
+        # The compiled law's arguments, in its order (`pneumatic_lumbar_step`).
+        self._muscle: MuscleParameters = (
+            *self.geometry.parameters,
+            m.diameter_m,
+            self.braid_angle_rad,
+        )
+        self._pressure_law = (self.pressure.target_Pa, self.pressure.fill_s, self.pressure.vent_s)
+        self._muscle_state = (
+            self._acting,
+            self.angles,
+            self.contractions,
+            self.muscle_forces,
+            self.hinge_torques,
+        )
+        self._views: tuple[mujoco.MjData | None, DeviceData | None] = (None, None)
+
+    @property
+    def acting_pressure_Pa(self) -> float:
+        """The pressure that acted during the last step [Pa]."""
+        return float(self._acting[0])
 
     @property
     def state_columns(self) -> list[str]:
@@ -175,42 +207,99 @@ class PneumaticLumbarDevice(SimulatedDevice):
         """Resolve ids."""
         super().bind(scene)
         self.mechanism.bind(scene)
+        self._ids = self.mechanism.kernel_ids()
+        self._outputs = self.mechanism.kernel_outputs()
 
     def reset(self, data: mujoco.MjData) -> None:
         """Put the device on, valve closed, muscles at atmospheric pressure, no fault yet."""
         self.mechanism.reset(data)
         self.mechanism.restore_attachments()
         self.pressure.reset(0.0)
-        self.acting_pressure_Pa = 0.0
+        self._acting[0] = 0.0
         self.valve_open = False
 
-    def step(self, data: mujoco.MjData, dt_s: float) -> None:
-        """Valve, pressure, muscle forces, hinge torques and strap forces for one step."""
-        time_s = float(data.time)
-        self.valve_open = self.config.schedule.is_on(time_s)
-        leak: float | None = None
-        failed: set[int] = set()
+    def _device_data(self, data: mujoco.MjData) -> DeviceData:
+        """``data``'s arrays the law reads, as `pneumatic_lumbar_step` takes them (kept)."""
+        kept, views = self._views
+        if kept is not data or views is None:
+            views = (data.site_xpos, data.xpos, data.xmat, data.cvel, data.subtree_com, data.cdof)
+            self._views = (data, views)
+        return views
+
+    def _step_inputs(self, time_s: float) -> tuple[bool, float, tuple[bool, bool]]:
+        """The valve, the leak's time constant (0: none) and each side's failure at ``time_s``.
+
+        A slipping strap's gains are scaled here, from its fault's start on.
+        """
+        valve_open = self.config.schedule.is_on(time_s)
+        leak = 0.0
+        failed = [False, False]
         for fault in self.config.faults:
             if time_s < fault.start_s:
                 continue
             if isinstance(fault, ValveStuckFault):
-                self.valve_open = fault.open
+                valve_open = fault.open
             elif isinstance(fault, LeakFault):
                 leak = fault.time_constant_s
             elif isinstance(fault, MuscleFailedFault):
-                failed.add(SIDES.index(fault.side))
+                failed[SIDES.index(fault.side)] = True
             elif isinstance(fault, StrapSlipFault):
                 self.mechanism.set_attachment_share(fault.strap, fault.remaining_share)
-        pressure = self.acting_pressure_Pa = self.pressure.pressure_Pa
-        self.angles = self.mechanism.hinge_angles(data)
-        diameter, braid = self.config.muscle.diameter_m, self.braid_angle_rad
-        for i, angle in enumerate(self.angles.tolist()):
-            epsilon, moment_arm = self.geometry.contraction_and_moment_arm(angle)
-            self.contractions[i] = epsilon
-            force = 0.0 if i in failed else mckibben_force(pressure, epsilon, diameter, braid)
-            self.muscle_forces[i] = force
-            self.hinge_torques[i] = -force * moment_arm
-        self.mechanism.apply_forces(data, self.hinge_torques)
+        return valve_open, leak, (failed[0], failed[1])
+
+    def step(self, data: mujoco.MjData, dt_s: float) -> None:
+        """Valve, pressure, muscle forces, hinge torques and strap forces for one step."""
+        valve_open, leak, failed = self._step_inputs(float(data.time))
+        self.valve_open = valve_open
+        self._acting[0] = self.pressure.pressure_Pa
+        self.pressure.pressure_Pa = pneumatic_lumbar_step(
+            self._device_data(data),
+            data.qpos,
+            data.qfrc_applied,
+            self._ids,
+            self.mechanism.gain_table,
+            self._muscle,
+            self._pressure_law,
+            (float(dt_s), valve_open, leak, failed[0], failed[1]),
+            bool(self.scene.free_joint),
+            self._outputs,
+            self._muscle_state,
+        )
         self.robot_force, self.actuator_force = self.mechanism.robot_generalized_forces()
-        # The pressure acting during this step was the one at its start; advance it for the next.
-        self.pressure.step(self.valve_open, dt_s, leak)
+
+    def run_period(self, period: PeriodArguments, rows: FloatArray) -> float:
+        """One control period in one compiled call (`pneumatic_substeps`).
+
+        The valve, leak, failures and strap gains of each step are found in Python first:
+        they depend on time alone, and each step's start time is ``data.time`` advanced by
+        the time step as MuJoCo advances it.
+        """
+        substeps, _, time_s, timestep_s = period.clock
+        gains = np.empty((substeps, *self.mechanism.gain_table.shape))
+        valve = np.empty(substeps, dtype=np.bool_)
+        leak = np.empty(substeps)
+        failed = np.empty((substeps, 2), dtype=np.bool_)
+        for k in range(substeps):
+            valve[k], leak[k], failed[k] = self._step_inputs(time_s)
+            gains[k] = self.mechanism.gain_table
+            time_s = time_s + timestep_s
+        end_s, pressure = pneumatic_substeps(
+            *period.pointers,
+            period.clock,
+            self.pressure.pressure_Pa,
+            period.servo,
+            period.indices,
+            period.state,
+            period.truth,
+            period.derived,
+            (self._device_data(period.data), self._ids, self._muscle),
+            self._pressure_law,
+            (gains, valve, leak, failed),
+            self._outputs,
+            self._muscle_state,
+            rows,
+        )
+        self.valve_open = bool(valve[-1])
+        self.pressure.pressure_Pa = pressure
+        self.robot_force, self.actuator_force = self.mechanism.robot_generalized_forces()
+        return float(end_s)

@@ -4,7 +4,34 @@ from __future__ import annotations
 
 import math
 
+from numba import njit
+
 from exobench.errors import InvalidParameterError
+
+
+@njit(cache=True)
+def pressure_after(
+    pressure_Pa: float,
+    target_Pa: float,
+    time_constants_s: tuple[float, float],
+    dt_s: float,
+    leak_time_constant_s: float,
+) -> float:
+    """`PressureDynamics.step`'s law: the pressure ``dt_s`` later [Pa].
+
+    Args:
+        pressure_Pa: The pressure now [Pa].
+        target_Pa: Where the valve drives it: the regulated pressure or 0 [Pa].
+        time_constants_s: Filling's and venting's time constant [s].
+        dt_s: The step [s].
+        leak_time_constant_s: The leak's time constant; 0 for none [s].
+    """
+    tau = time_constants_s[0] if target_Pa > pressure_Pa else time_constants_s[1]
+    if leak_time_constant_s <= 0.0:
+        return target_Pa + (pressure_Pa - target_Pa) * math.exp(-dt_s / tau)
+    rate = 1.0 / tau + 1.0 / leak_time_constant_s
+    settled = (target_Pa / tau) / rate
+    return settled + (pressure_Pa - settled) * math.exp(-dt_s * rate)
 
 
 class PressureDynamics:
@@ -51,11 +78,8 @@ class PressureDynamics:
         pressure settles at ``P_target τ_L / (τ_L + τ)``, integrated exactly as well.
         """
         target = self.target_Pa if valve_open else 0.0
-        tau = self.fill_s if target > self.pressure_Pa else self.vent_s
-        if leak_time_constant_s is None:
-            self.pressure_Pa = target + (self.pressure_Pa - target) * math.exp(-dt_s / tau)
-            return self.pressure_Pa
-        rate = 1.0 / tau + 1.0 / leak_time_constant_s
-        settled = (target / tau) / rate
-        self.pressure_Pa = settled + (self.pressure_Pa - settled) * math.exp(-dt_s * rate)
+        leak = 0.0 if leak_time_constant_s is None else leak_time_constant_s
+        self.pressure_Pa = pressure_after(
+            self.pressure_Pa, target, (self.fill_s, self.vent_s), dt_s, leak
+        )
         return self.pressure_Pa

@@ -11,6 +11,7 @@ from exobench.errors import DataFileError, repeated_names
 from exobench.io.analog_data import AnalogData, unit_to_si
 from exobench.io.input_file import require_input_file
 from exobench.io.text_rows import numeric_row
+from exobench.io.timeseries import write_timeseries_csv
 
 MIN_EMG_RMS_V = 1e-7
 """An EMG channel's RMS is never below an amplifier's input noise (about 1 µV): below 0.1 µV,
@@ -131,5 +132,4 @@ def write_emg_csv(path: Path | str, emg: AnalogData) -> None:
         "time",
         *(f"{name} [{unit}]" for name, unit in zip(emg.names, emg.units, strict=True)),
     ]
-    table = np.column_stack([emg.times_s, emg.values])
-    np.savetxt(path, table, delimiter=",", header=",".join(header), comments="", fmt="%.9g")
+    write_timeseries_csv(Path(path), header, np.column_stack([emg.times_s, emg.values]))

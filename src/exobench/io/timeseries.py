@@ -23,7 +23,22 @@ def write_timeseries_csv(
     values = np.asarray(values, dtype=float)
     if values.ndim != 2 or values.shape[1] != len(columns):
         raise ExobenchError(f"{len(columns)} columns named but the data has shape {values.shape}")
-    np.savetxt(path, values, delimiter=",", header=",".join(columns), comments="", fmt="%.9g")
+    with Path(path).open("w", encoding="utf-8", newline="\n") as handle:
+        handle.write(",".join(columns) + "\n")
+        handle.write(format_csv_rows(values))
+
+
+def format_csv_rows(values: NDArray[np.float64]) -> str:
+    """The rows of a (samples x columns) array as CSV text, each value ``%.9g``.
+
+    The text ``np.savetxt(..., delimiter=",", fmt="%.9g")`` writes, formed from Python floats
+    (``tolist``) in one pass: about twice as fast as ``savetxt``, which formats NumPy scalars
+    row by row, and the run tables are the largest files a run writes.
+    """
+    if values.shape[0] == 0:
+        return ""
+    row = ",".join(["%.9g"] * values.shape[1]) + "\n"
+    return "".join([row % tuple(r) for r in values.tolist()])
 
 
 def read_timeseries_csv(path: Path) -> tuple[list[str], NDArray[np.float64]]:

@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 from exobench.robot.model import RobotModel
 
 if TYPE_CHECKING:
+    from exobench.sim.physics_substeps import PeriodArguments
     from exobench.sim.scene import Scene
 
 FloatArray = NDArray[np.float64]
@@ -47,6 +48,9 @@ class SimulatedDevice(ABC):
     """
 
     name: str = "device"
+    #: Whether `run_period` integrates whole control periods in compiled code; the plant then
+    #: hands it each period of a robot that wears this device alone.
+    runs_compiled_periods: bool = False
 
     def __init__(self, robot: RobotModel) -> None:
         self.robot = robot
@@ -111,3 +115,19 @@ class SimulatedDevice(ABC):
         Called after ``mj_step1`` (positions and velocities evaluated) and before ``mj_step2``;
         adds to ``data.qfrc_applied`` and fills `robot_force` and `actuator_force`.
         """
+
+    def run_period(self, period: PeriodArguments, rows: FloatArray) -> float:
+        """Integrate one control period in compiled code (`runs_compiled_periods` devices).
+
+        What `MujocoPlant`'s Python loop does step by step, the same doubles: the servos,
+        ``mj_step1``, this device's `step`, ``mj_step2``, the truth rows.
+
+        Args:
+            period: The plant's arrays and clock.
+            rows: This period's rows of the device log (``[time, *truth_row()]`` each), or
+                none when no truth is logged.
+
+        Returns:
+            ``data.time`` at the end [s].
+        """
+        raise NotImplementedError(f"{self.name} runs its physics steps in Python only")

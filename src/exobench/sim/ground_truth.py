@@ -84,6 +84,18 @@ class RowLog:
         self._n += 1
         return row
 
+    def reserve(self, rows: int) -> tuple[FloatArray, int]:
+        """Count ``rows`` more rows as appended, for compiled code to fill.
+
+        Returns:
+            The buffer (valid until the next append) and the index of the first reserved row.
+        """
+        first = self._n
+        while self._n + rows > self._buffer.shape[0]:
+            self._buffer = np.vstack([self._buffer, np.zeros_like(self._buffer)])
+        self._n += rows
+        return self._buffer, first
+
     def append(self, values: FloatArray) -> None:
         """Append one row."""
         self.next_row()[:] = values
@@ -122,6 +134,16 @@ class GroundTruthLog(RowLog):
         self._root = root_body
         self._free = free_joint
         self._plates = [int(model.geom_bodyid[sole_geoms[s]]) for s in ("right", "left")]
+
+    @property
+    def root_body(self) -> int:
+        """The body whose pose is logged when the base is fixed."""
+        return self._root
+
+    @property
+    def plate_bodies(self) -> tuple[int, int]:
+        """The right and the left sole plate's body, whose contact forces are logged."""
+        return self._plates[0], self._plates[1]
 
     def record(self, data: mujoco.MjData, time_s: float, base_qpos: FloatArray | None) -> None:
         """Append one row.

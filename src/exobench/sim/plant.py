@@ -16,6 +16,7 @@ from exobench.sim.device import device_truth_prefix
 from exobench.sim.ground_truth import GroundTruthLog, RowLog
 from exobench.sim.joint_servo import JointServo
 from exobench.sim.mujoco_messages import last_warning, route_mujoco_warnings
+from exobench.sim.physics_substeps import PeriodArguments, servo_substeps
 from exobench.sim.scene import Scene
 from exobench.sim.sensor_noise import SensorNoise
 from exobench.sim.torque_sensing import MotorCurrentTorqueSensing
@@ -48,6 +49,9 @@ class MujocoPlant:
         initial_q: Initial configuration in Pinocchio's convention (see `RobotModel`).
         record_truth: Whether to log ground truth.
         noise_stream: The run's sensor-noise stream (`SensorNoise`).
+        compiled: Integrate each control period in one compiled call (`servo_substeps`) where
+            the devices worn allow it; False keeps every physics step in Python (the reference
+            the compiled loop is tested against, bit for bit).
     """
 
     def __init__(
@@ -56,6 +60,7 @@ class MujocoPlant:
         initial_q: FloatArray,
         record_truth: bool = True,
         noise_stream: tuple[int, ...] = (),
+        compiled: bool = True,
     ) -> None:
         route_mujoco_warnings()
         self.scene = scene
@@ -91,6 +96,20 @@ class MujocoPlant:
             side: (scene.sensor_slice(f"{side}_ft_force"), scene.sensor_slice(f"{side}_ft_torque"))
             for side in scene.sole_geoms
         }
+        devices = scene.devices
+        self._compiled = compiled and (
+            not devices or (len(devices) == 1 and devices[0].runs_compiled_periods)
+        )
+        d = self.data
+        self._state = (d.qpos, d.qvel, d.ctrl, d.qfrc_applied)
+        self._derived = (d.xpos, d.xquat, d.subtree_com, d.cfrc_ext)
+        self._plates = np.array(self.truth.plate_bodies, dtype=np.int64)
+        self._pointers = (self.model._address, d._address)
+        self._servo_indices = (
+            self.servo.qpos_index,
+            self.servo.dof_index,
+            self.servo.actuator_index,
+        )
         self._imu = {
             name: scene.sensor_slice(name)
             for name in ("base_gyro", "base_accelerometer")
@@ -198,8 +217,13 @@ class MujocoPlant:
         model, data = self.model, self.data
         steps = max(round(duration_s / model.opt.timestep), 1)
         data.time = -steps * model.opt.timestep
-        for _ in range(steps):
-            self._physics_step(1.0)
+        if self._compiled:
+            # The servos hold still targets (their ramp is flat), so where in a period a step
+            # falls changes nothing: one compiled call integrates the whole settling.
+            self._compiled_period(steps, record=False)
+        else:
+            for _ in range(steps):
+                self._physics_step(1.0)
         data.time = 0.0
         self._forward()
         if not np.all(np.isfinite(data.qpos)):
@@ -245,6 +269,76 @@ class MujocoPlant:
                 f"got shape {targets.shape}"
             )
         self.servo.set_target(targets, self.control_period_s)
+        if self._compiled:
+            self._compiled_period(self._substeps, self.record_truth)
+        else:
+            self._python_period()
+        # Bring sensors and derived quantities to the state reached, so that read() reports now.
+        self._forward()
+        if not np.all(np.isfinite(self.data.qpos)):
+            said = last_warning()
+            raise SimulationError(
+                f"the simulation diverged at t = {self.data.time:.3f} s"
+                + (f" (MuJoCo: {said})" if said else ""),
+                hint="lower the servo gains or the physics time step",
+            )
+
+    def _compiled_period(self, substeps: int, record: bool) -> None:
+        """``substeps`` physics steps in one compiled call (`servo_substeps` or the device's).
+
+        Args:
+            substeps: Physics steps: a control period's, or the whole settling.
+            record: Whether they log truth rows.
+        """
+        model, data, servo, truth = self.model, self.data, self.servo, self.truth
+        if record:
+            buffer, first = truth.reserve(substeps)
+        else:
+            buffer, first = np.zeros((0, 0)), -1
+        evaluated, self._evaluated = self._evaluated, False
+        period = PeriodArguments(
+            data=data,
+            pointers=self._pointers,
+            clock=(substeps, evaluated, float(data.time), float(model.opt.timestep)),
+            servo=(
+                servo.previous,
+                servo.target,
+                servo.velocity_reference,
+                servo.kp,
+                servo.kd,
+                servo.limit,
+            ),
+            indices=self._servo_indices,
+            state=self._state,
+            truth=(buffer, first, bool(self.scene.free_joint), truth.root_body, self._plates),
+            derived=self._derived,
+        )
+        if self.scene.devices:
+            if record:
+                rows, start = self.device_truth.reserve(substeps)
+                device_rows = rows[start : start + substeps]
+            else:
+                device_rows = np.zeros((substeps, 0))
+            time_s = self.scene.devices[0].run_period(period, device_rows)
+        else:
+            time_s = servo_substeps(
+                *period.pointers,
+                period.clock,
+                period.servo,
+                period.indices,
+                period.state,
+                period.truth,
+                period.derived,
+            )
+        # MuJoCo advances time by one addition per step, as the kernel counts it.
+        if time_s != data.time:
+            raise SimulationError(
+                f"the compiled physics loop lost MuJoCo's clock ({time_s} s against {data.time} s)",
+                hint="pass compiled=False to MujocoPlant and report the integrator in use",
+            )
+
+    def _python_period(self) -> None:
+        """One control period, each physics step called from Python."""
         model, data, devices = self.model, self.data, self.scene.devices
         dt = model.opt.timestep
         for substep in range(self._substeps):
@@ -262,15 +356,6 @@ class MujocoPlant:
                         values = device.truth_row()
                         row[start : start + values.size] = values
                         start += values.size
-        # Bring sensors and derived quantities to the state reached, so that read() reports now.
-        self._forward()
-        if not np.all(np.isfinite(self.data.qpos)):
-            said = last_warning()
-            raise SimulationError(
-                f"the simulation diverged at t = {self.data.time:.3f} s"
-                + (f" (MuJoCo: {said})" if said else ""),
-                hint="lower the servo gains or the physics time step",
-            )
 
     def warning_count(self) -> int:
         """How many MuJoCo warnings (instabilities, contact overflow, ...) occurred so far."""

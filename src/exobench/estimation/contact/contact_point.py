@@ -24,6 +24,7 @@ import trimesh
 from numpy.typing import NDArray
 
 from exobench.estimation.contact.line_of_action import LineOfAction
+from exobench.estimation.contact.ray_crossings import ray_triangle_crossings
 from exobench.robot.geometry import load_geometry
 from exobench.robot.mesh_file import read_mesh_file
 from exobench.robot.model import RobotModel
@@ -72,6 +73,7 @@ class LinkMeshes:
         for item in geometry.geometryObjects:
             self._objects.setdefault(int(item.parentJoint), []).append(item)
         self._meshes: dict[int, trimesh.Trimesh | None] = {}
+        self._triangles: dict[int, MeshTriangles | None] = {}
         self._links = {
             int(frame.parentJoint): str(frame.name)
             for frame in reversed(list(model.frames))
@@ -98,17 +100,59 @@ class LinkMeshes:
             self._meshes[joint] = cast(trimesh.Trimesh | None, joined)
         return self._meshes[joint]
 
+    def joint_triangles(self, joint: int) -> MeshTriangles | None:
+        """`joint_mesh`'s triangles and normals as `mesh_crossings` takes them (kept)."""
+        if joint not in self._triangles:
+            mesh = self.joint_mesh(joint)
+            self._triangles[joint] = None if mesh is None else MeshTriangles.of(mesh)
+        return self._triangles[joint]
+
+
+@dataclass(frozen=True)
+class MeshTriangles:
+    """A mesh's triangles and their outward normals, as plain arrays.
+
+    Read from the mesh once: trimesh checks its cache's hashes on every property access,
+    which costs more than the crossing test itself.
+
+    Attributes:
+        vertices: ``(T, 3, 3)`` each triangle's vertices [m].
+        normals: ``(T, 3)`` each triangle's outward unit normal [-].
+    """
+
+    vertices: FloatArray
+    normals: FloatArray
+
+    @staticmethod
+    def of(mesh: trimesh.Trimesh) -> MeshTriangles:
+        """The triangles of ``mesh``."""
+        return MeshTriangles(
+            np.ascontiguousarray(mesh.triangles, dtype=float),
+            np.ascontiguousarray(mesh.face_normals, dtype=float),
+        )
+
 
 def mesh_crossings(
-    mesh: trimesh.Trimesh, origin: FloatArray, direction: FloatArray
+    mesh: MeshTriangles, origin: FloatArray, direction: FloatArray
 ) -> tuple[FloatArray, NDArray[np.int_], FloatArray, FloatArray]:
-    """Where a ray crosses a mesh: points, triangles, outward normals, distances along it."""
-    points, _, triangles = mesh.ray.intersects_location(
-        origin[None], direction[None], multiple_hits=True
-    )
-    normals = mesh.face_normals[triangles] if len(triangles) else np.zeros((0, 3))
-    distances = (points - origin) @ direction if len(points) else np.zeros(0)
-    return np.asarray(points), np.asarray(triangles), np.asarray(normals), np.asarray(distances)
+    """Where a ray crosses a mesh: points, triangles, outward normals, distances along it.
+
+    Every crossing ahead of ``origin`` (`ray_triangle_crossings`), in no particular order.
+
+    Args:
+        mesh: The mesh's triangles.
+        origin: The ray's origin [m].
+        direction: Its unit direction [-].
+    """
+    count = mesh.vertices.shape[0]
+    distances = np.empty(count)
+    triangles = np.empty(count, dtype=np.int64)
+    origin = np.ascontiguousarray(origin, dtype=float)
+    direction = np.ascontiguousarray(direction, dtype=float)
+    found = ray_triangle_crossings(mesh.vertices, origin, direction, distances, triangles)
+    distances, triangles = distances[:found], triangles[:found]
+    points = origin + distances[:, None] * direction
+    return points, triangles, mesh.normals[triangles], distances
 
 
 def pick_crossing(
@@ -156,7 +200,7 @@ def locate_contact_point(
         distances: list[float] = []
         owners: list[int] = []
         for carrier in joints:
-            mesh = meshes.joint_mesh(int(carrier))
+            mesh = meshes.joint_triangles(int(carrier))
             if mesh is None:
                 continue
             placement = data.oMi[int(carrier)]

@@ -309,7 +309,7 @@ class MultiContactTracker:
             return self._hypothesis(
                 h.joint, samples.points[h.joint][k], samples.normals[h.joint][k]
             )
-        mesh = self.meshes.joint_mesh(h.joint)
+        mesh = self.meshes.joint_triangles(h.joint)
         assert mesh is not None  # every sampled link has one
         points, _, normals, along = mesh_crossings(
             mesh, nearest - RAY_REACH_M * direction, direction

@@ -25,6 +25,10 @@ def pressure_after(
         time_constants_s: Filling's and venting's time constant [s].
         dt_s: The step [s].
         leak_time_constant_s: The leak's time constant; 0 for none [s].
+
+    Returns:
+        The pressure at the step's end [Pa]. Compiled: the device's physics-step kernel calls
+        it, and `PressureDynamics.step` calls the same machine code.
     """
     tau = time_constants_s[0] if target_Pa > pressure_Pa else time_constants_s[1]
     if leak_time_constant_s <= 0.0:

@@ -334,7 +334,7 @@ class MujocoPlant:
         if time_s != data.time:
             raise SimulationError(
                 f"the compiled physics loop lost MuJoCo's clock ({time_s} s against {data.time} s)",
-                hint="pass compiled=False to MujocoPlant and report the integrator in use",
+                hint="this is a bug in exobench: please report it with the config that ran",
             )
 
     def _python_period(self) -> None:

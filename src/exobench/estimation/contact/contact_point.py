@@ -143,6 +143,10 @@ def mesh_crossings(
         mesh: The mesh's triangles.
         origin: The ray's origin [m].
         direction: Its unit direction [-].
+
+    Returns:
+        The crossings' points [m], triangles, outward normals [-] and distances along the ray
+        [m], one row each.
     """
     count = mesh.vertices.shape[0]
     distances = np.empty(count)

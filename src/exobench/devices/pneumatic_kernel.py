@@ -23,8 +23,9 @@ from exobench.devices.generalized_force import pinocchio_generalized_into
 from exobench.devices.mckibben import mckibben_force
 from exobench.devices.pressure import pressure_after
 from exobench.devices.strap_law import lumbar_frame_forces
+from exobench.sim.joint_servo import apply_servo
 from exobench.sim.native_step import mj_step1, mj_step2
-from exobench.sim.physics_substeps import apply_servo, record_truth_row
+from exobench.sim.physics_substeps import record_truth_row
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]

@@ -78,10 +78,8 @@ class RowLog:
 
     def next_row(self) -> FloatArray:
         """A view of the next row to fill (it counts as appended)."""
-        if self._n == self._buffer.shape[0]:
-            self._buffer = np.vstack([self._buffer, np.zeros_like(self._buffer)])
-        row: FloatArray = self._buffer[self._n]
-        self._n += 1
+        buffer, first = self.reserve(1)
+        row: FloatArray = buffer[first]
         return row
 
     def reserve(self, rows: int) -> tuple[FloatArray, int]:

@@ -50,6 +50,44 @@ def servo_torques(
         out[out_index[i]] = min(max(torque, -limit[i]), limit[i])
 
 
+@njit(cache=True, inline="always")
+def apply_servo(
+    servo: tuple[FloatArray, ...],
+    indices: tuple[IntArray, ...],
+    fraction: float,
+    qpos: FloatArray,
+    qvel: FloatArray,
+    ctrl: FloatArray,
+) -> None:  # pragma: no cover - compiled; covered through JointServo
+    """`JointServo.apply`: the servo torques at ``fraction`` of the period into ``ctrl``.
+
+    Args:
+        servo: ``(previous, target, velocity_reference, kp, kd, limit)``, `JointServo`'s.
+        indices: ``(qpos_index, dof_index, actuator_index)``.
+        fraction: Where in the control period the step ends [-].
+        qpos: ``data.qpos``.
+        qvel: ``data.qvel``.
+        ctrl: ``data.ctrl``.
+    """
+    previous, target, velocity_reference, kp, kd, limit = servo
+    qpos_index, dof_index, actuator_index = indices
+    servo_torques(
+        previous,
+        target,
+        velocity_reference,
+        fraction,
+        kp,
+        kd,
+        limit,
+        qpos,
+        qvel,
+        qpos_index,
+        dof_index,
+        ctrl,
+        actuator_index,
+    )
+
+
 class JointServo:
     """PD servos with a velocity reference, saturated at the effort limits.
 
@@ -93,20 +131,26 @@ class JointServo:
         self.target = np.ascontiguousarray(positions_rad, dtype=float)
         self.velocity_reference = (self.target - self.previous) / period_s
 
-    def apply(self, data: mujoco.MjData, fraction: float) -> None:
-        """Write the servo torques at ``fraction`` of the control period to the motors."""
-        servo_torques(
+    @property
+    def law(self) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+        """``(previous, target, velocity_reference, kp, kd, limit)``, as `apply_servo` takes them.
+
+        The arrays of the current period (`set_target` replaces the first three).
+        """
+        return (
             self.previous,
             self.target,
             self.velocity_reference,
-            float(fraction),
             self.kp,
             self.kd,
             self.limit,
-            data.qpos,
-            data.qvel,
-            self.qpos_index,
-            self.dof_index,
-            data.ctrl,
-            self.actuator_index,
         )
+
+    @property
+    def indices(self) -> tuple[IntArray, IntArray, IntArray]:
+        """``(qpos_index, dof_index, actuator_index)``, as `apply_servo` takes them."""
+        return self.qpos_index, self.dof_index, self.actuator_index
+
+    def apply(self, data: mujoco.MjData, fraction: float) -> None:
+        """Write the servo torques at ``fraction`` of the control period to the motors."""
+        apply_servo(self.law, self.indices, float(fraction), data.qpos, data.qvel, data.ctrl)

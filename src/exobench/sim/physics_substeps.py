@@ -7,8 +7,8 @@ compiled call, calling ``libmujoco`` directly (`native_step`). It does what the 
 does, in the same order and with the same arithmetic, so the simulation and its truth are the
 same doubles; the plant's tests compare the two bit for bit.
 
-A device's own kernel (`exobench.devices`) reuses `apply_servo`, `record_truth_row` and the
-step functions between its ``mj_step1`` and ``mj_step2``.
+A device's own kernel (`exobench.devices`) reuses `apply_servo` (`joint_servo`),
+`record_truth_row` and the step functions between its ``mj_step1`` and ``mj_step2``.
 """
 
 from __future__ import annotations
@@ -20,49 +20,11 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from exobench.sim.joint_servo import servo_torques
+from exobench.sim.joint_servo import apply_servo
 from exobench.sim.native_step import mj_step, mj_step2
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
-
-
-@njit(cache=True, inline="always")
-def apply_servo(
-    servo: tuple[FloatArray, ...],
-    indices: tuple[IntArray, ...],
-    fraction: float,
-    qpos: FloatArray,
-    qvel: FloatArray,
-    ctrl: FloatArray,
-) -> None:  # pragma: no cover - compiled; covered through MujocoPlant
-    """`JointServo.apply`: the servo torques at ``fraction`` of the period into ``ctrl``.
-
-    Args:
-        servo: ``(previous, target, velocity_reference, kp, kd, limit)``, `JointServo`'s.
-        indices: ``(qpos_index, dof_index, actuator_index)``.
-        fraction: Where in the control period the step ends [-].
-        qpos: ``data.qpos``.
-        qvel: ``data.qvel``.
-        ctrl: ``data.ctrl``.
-    """
-    previous, target, velocity_reference, kp, kd, limit = servo
-    qpos_index, dof_index, actuator_index = indices
-    servo_torques(
-        previous,
-        target,
-        velocity_reference,
-        fraction,
-        kp,
-        kd,
-        limit,
-        qpos,
-        qvel,
-        qpos_index,
-        dof_index,
-        ctrl,
-        actuator_index,
-    )
 
 
 @njit(cache=True, inline="always")

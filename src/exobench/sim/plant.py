@@ -105,11 +105,7 @@ class MujocoPlant:
         self._derived = (d.xpos, d.xquat, d.subtree_com, d.cfrc_ext)
         self._plates = np.array(self.truth.plate_bodies, dtype=np.int64)
         self._pointers = (self.model._address, d._address)
-        self._servo_indices = (
-            self.servo.qpos_index,
-            self.servo.dof_index,
-            self.servo.actuator_index,
-        )
+        self._servo_indices = self.servo.indices
         self._imu = {
             name: scene.sensor_slice(name)
             for name in ("base_gyro", "base_accelerometer")
@@ -300,14 +296,7 @@ class MujocoPlant:
             data=data,
             pointers=self._pointers,
             clock=(substeps, evaluated, float(data.time), float(model.opt.timestep)),
-            servo=(
-                servo.previous,
-                servo.target,
-                servo.velocity_reference,
-                servo.kp,
-                servo.kd,
-                servo.limit,
-            ),
+            servo=servo.law,
             indices=self._servo_indices,
             state=self._state,
             truth=(buffer, first, bool(self.scene.free_joint), truth.root_body, self._plates),

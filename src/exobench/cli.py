@@ -37,6 +37,24 @@ def _overlay(data: dict[str, Any], dotted: str, value: Any) -> None:
     data[keys[-1]] = value
 
 
+ROBOT_HELP = (
+    "the robot: jvrc1 (default), talos, g1 (pip install 'exobench[robots]'), or a robot "
+    "description YAML; replaces the config's"
+)
+
+
+def _apply_robot(config: Any, args: argparse.Namespace) -> Any:
+    """``config`` with the robot of ``--robot`` wherever it names one (unchanged without it)."""
+    if getattr(args, "robot", None) is None:
+        return config
+    from exobench.robot.robot_config import robot_choice, with_robot
+
+    robot = robot_choice(args.robot)
+    if isinstance(getattr(args, "urdf", None), Path):
+        robot = robot.model_copy(update={"urdf": args.urdf.resolve()})
+    return with_robot(config, robot)
+
+
 def _report_run(summary: dict[str, Any], keys: tuple[str, ...], snapshot: bool, out: Path) -> int:
     """Print a run's headline figures, a skipped snapshot's reason and the run directory."""
     print(json.dumps({k: summary.get(k) for k in keys}))
@@ -47,18 +65,22 @@ def _report_run(summary: dict[str, Any], keys: tuple[str, ...], snapshot: bool, 
 
 
 def _cmd_robot_info(args: argparse.Namespace) -> int:
-    from exobench.io.config_file import load_config
-    from exobench.robot.description import RobotDescription, generic_description
+    from exobench.robot.bundled_robots import load_robot_description
+    from exobench.robot.description import generic_description
     from exobench.robot.info import describe_robot
-    from exobench.robot.jvrc1 import jvrc1_description
     from exobench.robot.model import load_robot_model
+    from exobench.robot.robot_config import robot_choice
 
+    if sum(x is not None for x in (args.robot, args.description, args.urdf)) > 1:
+        raise ConfigError(
+            "--robot, --description and --urdf each name the robot", hint="give one of them"
+        )
     if args.description is not None:
-        description = load_config(RobotDescription, args.description)
+        description = load_robot_description(args.description)
     elif args.urdf is not None:
         description = generic_description(args.urdf)
     else:
-        description = jvrc1_description()
+        description = robot_choice(args.robot or "jvrc1").resolve()
     robot = load_robot_model(description, fixed_base=args.fixed_base)
     print(describe_robot(robot))
     return 0
@@ -80,7 +102,7 @@ def _cmd_sim_stand(args: argparse.Namespace) -> int:
             _overlay(data, key, str(value) if isinstance(value, Path) else value)
     if args.no_snapshot:
         data["snapshot"] = False
-    config = validate_config(StandConfig, data, str(args.config or "options"))
+    config = _apply_robot(validate_config(StandConfig, data, str(args.config or "options")), args)
     check_new_run_directory(args.out, args.overwrite, _inputs(args))
     summary = run_stand(config, args.out, overwrite=args.overwrite, show_progress=not args.quiet)
     keys = ("fell", "com_drift_m", "mujoco_warnings", "foot_force_weight_error_pct")
@@ -123,7 +145,7 @@ def _cmd_sim_hold(args: argparse.Namespace) -> int:
             _overlay(data, key, value)
     if args.no_snapshot:
         data["snapshot"] = False
-    config = validate_config(HoldConfig, data, str(args.config or "options"))
+    config = _apply_robot(validate_config(HoldConfig, data, str(args.config or "options")), args)
     check_new_run_directory(args.out, args.overwrite, _inputs(args))
     summary = run_hold(config, args.out, overwrite=args.overwrite, show_progress=not args.quiet)
     keys = ("fell", "waist_servo_torque_change_Nm", "device_waist_torque_truth_Nm")
@@ -143,7 +165,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         data["duration_s"] = args.duration
     if args.no_render:
         data["render"] = False
-    config = validate_config(LiftRunConfig, data, str(args.config))
+    config = _apply_robot(validate_config(LiftRunConfig, data, str(args.config)), args)
     check_new_run_directory(args.out, args.overwrite, _inputs(args))
     summary = run_lift(config, args.out, overwrite=args.overwrite, show_progress=not args.quiet)
     keys = (
@@ -220,14 +242,14 @@ def _evaluate(config: Any, out: Path, args: argparse.Namespace) -> int:
 def _cmd_demo(args: argparse.Namespace) -> int:
     from exobench.evaluation.config import EvaluationConfig
 
-    return _evaluate(EvaluationConfig(), args.out, args)
+    return _evaluate(_apply_robot(EvaluationConfig(), args), args.out, args)
 
 
 def _cmd_evaluate(args: argparse.Namespace) -> int:
     from exobench.evaluation.config import EvaluationConfig
     from exobench.io.config_file import load_config
 
-    return _evaluate(load_config(EvaluationConfig, args.config), args.out, args)
+    return _evaluate(_apply_robot(load_config(EvaluationConfig, args.config), args), args.out, args)
 
 
 def _cmd_validate(args: argparse.Namespace) -> int:
@@ -237,6 +259,7 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     from exobench.io.run_directory import check_new_run_directory, run_directory
 
     config = load_config(ValidationConfig, args.config) if args.config else ValidationConfig()
+    config = _apply_robot(config, args)
     if args.seeds is not None:
         if not 1 <= args.seeds <= 100:
             raise ConfigError(f"--seeds {args.seeds}: must be 1 to 100", hint="give --seeds 5")
@@ -276,6 +299,7 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
     from exobench.io.run_directory import check_new_run_directory
 
     config = load_config(CalibrationConfig, args.config) if args.config else CalibrationConfig()
+    config = _apply_robot(config, args)
     check_new_run_directory(args.out, args.overwrite, _inputs(args))
     summary = run_calibration(
         config, args.out, overwrite=args.overwrite, show_progress=not args.quiet
@@ -306,6 +330,7 @@ def _cmd_contact(args: argparse.Namespace) -> int:
     config = (
         load_config(ContactScenarioConfig, args.config) if args.config else ContactScenarioConfig()
     )
+    config = _apply_robot(config, args)
     check_new_run_directory(args.out, args.overwrite, _inputs(args))
     summary = run_contact(config, args.out, overwrite=args.overwrite, show_progress=not args.quiet)
 
@@ -331,6 +356,7 @@ def _cmd_contact_sweep(args: argparse.Namespace) -> int:
     from exobench.io.run_directory import check_new_run_directory
 
     config = load_config(ContactSweepConfig, args.config) if args.config else ContactSweepConfig()
+    config = _apply_robot(config, args)
     if args.count is not None:
         if not 1 <= args.count <= 10000:
             raise ConfigError(f"--count {args.count}: must be 1 to 10000", hint="give --count 50")
@@ -361,7 +387,7 @@ def _cmd_campaign(args: argparse.Namespace) -> int:
             "RAY_ADDRESS) offers its own",
             hint="leave --workers out, or run without --address",
         )
-    config = load_config(CampaignConfig, args.config)
+    config = _apply_robot(load_config(CampaignConfig, args.config), args)
     try:
         summary = run_campaign(
             config,
@@ -601,7 +627,10 @@ def build_parser() -> argparse.ArgumentParser:
     info = robot_commands.add_parser(
         "info", help="print joints, limits, masses, frames and sensors of a robot"
     )
-    info.add_argument("--urdf", type=Path, help="a URDF (default: the bundled JVRC-1)")
+    info.add_argument(
+        "--robot", help="a bundled robot: jvrc1 (default), talos or g1, or a description YAML"
+    )
+    info.add_argument("--urdf", type=Path, help="a bare URDF (no groups, frames or soles)")
     info.add_argument(
         "--description", type=Path, help="a YAML robot description (groups, frames, soles)"
     )
@@ -621,7 +650,8 @@ def build_parser() -> argparse.ArgumentParser:
     stand.add_argument("--duration", type=float, help="simulated time [s] (default 10)")
     stand.add_argument("--load-kg-per-wrist", type=float, help="mass held at each wrist [kg]")
     stand.add_argument("--seed", type=int, help="sensor noise seed")
-    stand.add_argument("--urdf", type=Path, help="another URDF with JVRC-1's joint names")
+    stand.add_argument("--robot", help=ROBOT_HELP)
+    stand.add_argument("--urdf", type=Path, help="another URDF with the robot's joint names")
     stand.add_argument("--no-snapshot", action="store_true", help="skip the rendered PNG")
     stand.add_argument("--out", type=Path, required=True, help="run directory to create")
     stand.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
@@ -646,6 +676,7 @@ def build_parser() -> argparse.ArgumentParser:
     hold.add_argument("--load-kg-per-wrist", type=float, help="mass held at each wrist [kg]")
     hold.add_argument("--seed", type=int, help="sensor noise seed")
     hold.add_argument("--no-snapshot", action="store_true", help="skip the rendered PNG")
+    hold.add_argument("--robot", help=ROBOT_HELP)
     hold.add_argument("--out", type=Path, required=True, help="run directory to create")
     hold.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
     hold.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -665,6 +696,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     run.add_argument("--duration", type=float, help="simulated time [s]")
     run.add_argument("--no-render", action="store_true", help="skip the rendered posture strip")
+    run.add_argument("--robot", help=ROBOT_HELP)
     run.add_argument("--out", type=Path, required=True, help="run directory to create")
     run.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -676,6 +708,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Evaluate the bundled pneumatic lumbar device on JVRC-1 with 4 kg and 6 kg "
         "(Chapter 6 protocol) and write an HTML report with its data.",
     )
+    demo.add_argument("--robot", help=ROBOT_HELP)
     demo.add_argument("--out", type=Path, default=Path("runs/demo"), help="run directory")
     demo.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
     demo.add_argument("--quiet", action="store_true", help="no progress bars")
@@ -686,6 +719,7 @@ def build_parser() -> argparse.ArgumentParser:
         "evaluate", help="evaluate a device from a YAML config (see config-schema evaluate)"
     )
     evaluate.add_argument("config", type=Path, help="the evaluation (YAML)")
+    evaluate.add_argument("--robot", help=ROBOT_HELP)
     evaluate.add_argument("--out", type=Path, required=True, help="run directory to create")
     evaluate.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
     evaluate.add_argument("--quiet", action="store_true", help="no progress bars")
@@ -708,6 +742,7 @@ def build_parser() -> argparse.ArgumentParser:
     validate.add_argument(
         "--workers", type=int, help="worker processes (default: one per core; 1: none)"
     )
+    validate.add_argument("--robot", help=ROBOT_HELP)
     validate.add_argument("--out", type=Path, required=True, help="run directory to create")
     validate.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
     validate.add_argument("--quiet", action="store_true", help="no progress lines")
@@ -725,6 +760,7 @@ def build_parser() -> argparse.ArgumentParser:
     calibrate.add_argument(
         "--config", type=Path, help="a YAML calibration (see config-schema calibrate)"
     )
+    calibrate.add_argument("--robot", help=ROBOT_HELP)
     calibrate.add_argument("--out", type=Path, required=True, help="run directory to create")
     calibrate.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
     calibrate.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -744,6 +780,7 @@ def build_parser() -> argparse.ArgumentParser:
     contact.add_argument(
         "config", type=Path, nargs="?", help="a YAML contact scenario (see config-schema contact)"
     )
+    contact.add_argument("--robot", help=ROBOT_HELP)
     contact.add_argument("--out", type=Path, required=True, help="run directory to create")
     contact.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
     contact.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -762,6 +799,7 @@ def build_parser() -> argparse.ArgumentParser:
         "config", type=Path, nargs="?", help="a YAML sweep (see config-schema contact-sweep)"
     )
     sweep.add_argument("--count", type=int, help="how many contacts (overrides the config)")
+    sweep.add_argument("--robot", help=ROBOT_HELP)
     sweep.add_argument("--out", type=Path, required=True, help="run directory to create")
     sweep.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
     sweep.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -842,6 +880,7 @@ def build_parser() -> argparse.ArgumentParser:
         "campaign_summary.json and report.html. Exit code 1 if a point failed.",
     )
     campaign.add_argument("config", type=Path, help="the campaign (YAML)")
+    campaign.add_argument("--robot", help=ROBOT_HELP)
     campaign.add_argument("--out", type=Path, required=True, help="the campaign's folder")
     campaign.add_argument(
         "--address", help="a Ray cluster to run on (host:port or auto; default RAY_ADDRESS)"

@@ -73,7 +73,7 @@ def test_pneumatic_truth_is_consistent_with_its_models():
             mckibben_force(
                 p,
                 geometry.contraction(a),
-                device.config.muscle.diameter_m,
+                device.diameter_m,
                 np.radians(device.config.muscle.braid_angle_deg),
             )
             for p, a in zip(pressure, angle, strict=True)

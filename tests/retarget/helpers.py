@@ -6,9 +6,16 @@ import numpy as np
 import pinocchio as pin
 
 from exobench.motion.lift import lift_trajectory
-from exobench.retarget.landmarks import JVRC1_LANDMARKS
+from exobench.retarget.landmarks import robot_landmarks
 from exobench.retarget.morphed_model import MorphedModel, Morphing, marker_sites, nominal_offsets
-from exobench.retarget.segments import JVRC1_SEGMENTS
+from exobench.retarget.segments import robot_segments
+from exobench.robot.model import load_robot_model
+
+_JVRC1 = load_robot_model()
+JVRC1_LANDMARKS = robot_landmarks(_JVRC1)
+"""JVRC-1's built-in landmarks (its description's)."""
+JVRC1_SEGMENTS = robot_segments(_JVRC1)
+"""JVRC-1's morphing segments (its description's)."""
 
 TRUE_SCALES = {"thigh": 1.08, "shank": 1.08, "trunk": 0.95}
 HAND = ("INDEX", "LITTLE", "THUMB")

@@ -6,9 +6,14 @@ import pytest
 
 from exobench.errors import RetargetError
 from exobench.retarget.identification import identify_morphing
-from exobench.retarget.landmarks import JVRC1_LANDMARKS
-from exobench.retarget.segments import JVRC1_SEGMENTS
-from tests.retarget.helpers import TRUE_SCALES, known_motion, observed_joints, stretched_markers
+from tests.retarget.helpers import (
+    JVRC1_LANDMARKS,
+    JVRC1_SEGMENTS,
+    TRUE_SCALES,
+    known_motion,
+    observed_joints,
+    stretched_markers,
+)
 
 
 @pytest.fixture(scope="module")

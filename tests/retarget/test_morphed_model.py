@@ -5,7 +5,7 @@ import pinocchio as pin
 import pytest
 
 from exobench.errors import MarkerMapError, RobotModelError
-from exobench.retarget.landmarks import JVRC1_LANDMARKS, RobotLandmark
+from exobench.retarget.landmarks import RobotLandmark
 from exobench.retarget.morphed_model import (
     MarkerPositionTerms,
     MorphedModel,
@@ -15,7 +15,8 @@ from exobench.retarget.morphed_model import (
     nominal_offsets,
     segment_of_joints,
 )
-from exobench.retarget.segments import JVRC1_SEGMENTS, MorphSegment
+from exobench.retarget.segments import MorphSegment
+from tests.retarget.helpers import JVRC1_LANDMARKS, JVRC1_SEGMENTS
 
 
 def _random_state(model, rng):

@@ -3,7 +3,9 @@ import pytest
 import trimesh
 
 from exobench.errors import SimulationError, UnknownJointError
-from exobench.sim.config import ServoConfig, ServoGains, SimConfig
+from exobench.robot.model import load_robot_model
+from exobench.robot.servo_gains import ServoGains
+from exobench.sim.config import ServoConfig, SimConfig
 from exobench.sim.mesh_cache import mujoco_mesh
 from exobench.sim.scene import build_scene
 
@@ -29,8 +31,22 @@ def test_servo_gains_by_group_and_joint(jvrc):
     scene = build_scene(jvrc, config)
     assert scene.kp[jvrc.joint_index("WAIST_Y")] == 1234.0
     assert scene.kp[jvrc.joint_index("WAIST_P")] == 999.0
-    assert scene.kp[jvrc.joint_index("R_KNEE")] == config.servo.default.kp_Nm_per_rad
+    # Not in the config: the description's group gains, HRP-4-like on JVRC-1.
+    legs = jvrc.description.servo_gains["right_leg"]
+    assert scene.kp[jvrc.joint_index("R_KNEE")] == legs.kp_Nm_per_rad == 3000.0
+    assert scene.kd[jvrc.joint_index("R_KNEE")] == legs.kd_Nms_per_rad
     assert scene.kd[jvrc.joint_index("WAIST_P")] == 1.0
+
+
+def test_servo_gains_of_a_joint_in_no_group_with_gains_are_the_default(jvrc):
+    description = jvrc.description.model_copy(
+        update={"servo_gains": {"waist": jvrc.description.servo_gains["waist"]}}
+    )
+    robot = load_robot_model(description)
+    config = SimConfig()
+    scene = build_scene(robot, config)
+    assert scene.kp[robot.joint_index("R_KNEE")] == config.servo.default.kp_Nm_per_rad
+    assert scene.kp[robot.joint_index("WAIST_Y")] == 3000.0
     actuator = scene.model.actuator("WAIST_P_servo")
     np.testing.assert_allclose(actuator.forcerange, [-100.0, 100.0])
 

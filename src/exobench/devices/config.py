@@ -40,22 +40,25 @@ def _cuff() -> AttachmentConfig:
 
 
 class LumbarFrameGeometry(StrictConfig):
-    """Where the lumbar device sits, sized for JVRC-1 (left side; the right one is mirrored).
+    """Where the lumbar device sits (left side; the right one is mirrored).
 
     Points are in the robot's trunk link frame (``trunk`` role) or thigh link frame
-    (``left_thigh``), with all joints at zero.
+    (``left_thigh``), with all joints at zero. Each one left out is the robot's fit: its
+    description's ``lumbar_device``, else `fit_lumbar_device`'s from its body dimensions.
 
     Attributes:
         hinge_in_trunk_m: Left hinge centre, beside the hip [m].
         shoulder_anchor_in_trunk_m: Left shoulder strap on the back [m].
         back_pad_anchor_in_trunk_m: Back pad, on the spine [m].
         cuff_anchor_in_thigh_m: Thigh cuff, on the front of the thigh [m].
+        frame_center_in_trunk_m: The back frame's centre of mass [m].
     """
 
-    hinge_in_trunk_m: Vector3 = (-0.02, 0.19, -0.192)
-    shoulder_anchor_in_trunk_m: Vector3 = (-0.095, 0.12, 0.32)
-    back_pad_anchor_in_trunk_m: Vector3 = (-0.095, 0.0, 0.08)
-    cuff_anchor_in_thigh_m: Vector3 = (0.085, 0.0, -0.20)
+    hinge_in_trunk_m: Vector3 | None = None
+    shoulder_anchor_in_trunk_m: Vector3 | None = None
+    back_pad_anchor_in_trunk_m: Vector3 | None = None
+    cuff_anchor_in_thigh_m: Vector3 | None = None
+    frame_center_in_trunk_m: Vector3 | None = None
 
 
 class LumbarFrameConfig(StrictConfig):
@@ -84,6 +87,8 @@ class McKibbenConfig(StrictConfig):
     The defaults size the device for JVRC-1: at 0.3 MPa it carries the trunk with 2 kg at each
     wrist along the built-in lift (52° waist bend to upright) with 3–7 N·m to spare at the waist
     (the lever points back and up so that the moment arm is largest when bent), as a lift needs.
+    The diameter, left out, is the robot's fit (its description's ``lumbar_device``, else sized
+    to its waist's gravity torque by `fit_lumbar_device`): 32 mm on JVRC-1.
 
     The muscle runs from an anchor on the back frame, ``length_above_lever_m`` above the lever
     tip (at hinge angle 0), to the tip of a lever of radius ``lever_radius_m`` rigid with the arm.
@@ -99,7 +104,7 @@ class McKibbenConfig(StrictConfig):
         length_above_lever_m: Height of the upper anchor above the lever tip at hinge 0 [m].
     """
 
-    diameter_m: float = Field(default=0.032, gt=0, le=0.2)
+    diameter_m: float | None = Field(default=None, gt=0, le=0.2)
     braid_angle_deg: float = Field(default=20.0, gt=5, lt=54.7)
     contraction_at_zero: float = Field(default=0.35, ge=0, lt=0.5)
     lever_radius_m: float = Field(default=0.04, gt=0, le=0.2)

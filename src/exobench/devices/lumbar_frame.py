@@ -22,9 +22,11 @@ import pinocchio as pin
 from numpy.typing import NDArray
 from scipy.optimize import minimize_scalar
 
-from exobench.devices.config import LumbarFrameConfig
+from exobench.devices.config import LumbarFrameConfig, LumbarFrameGeometry
 from exobench.devices.generalized_force import pinocchio_generalized_into
 from exobench.devices.strap_law import dof_chains, lumbar_frame_forces
+from exobench.robot.fit_lumbar_device import lumbar_device_fit
+from exobench.robot.lumbar_device_fit import LumbarDeviceFit
 from exobench.robot.model import RobotModel
 
 if TYPE_CHECKING:
@@ -36,6 +38,13 @@ SIDES = ("right", "left")
 HINGE_AXIS = np.array([0.0, -1.0, 0.0])  # in the frame: positive rotation = flexion
 FRAME_RGBA = [0.18, 0.42, 0.78, 1.0]
 PAD_RGBA = [0.9, 0.9, 0.92, 1.0]
+
+
+def fitted_geometry(robot: RobotModel, given: LumbarFrameGeometry) -> LumbarDeviceFit:
+    """The device's placement: each point ``given`` names, the robot's fit for the others."""
+    fit = lumbar_device_fit(robot)
+    chosen = {k: v for k, v in given.model_dump().items() if v is not None}
+    return fit.model_copy(update=chosen)
 
 
 def _mirror(point: tuple[float, float, float], side: str) -> FloatArray:
@@ -65,7 +74,7 @@ class LumbarFrameMechanism:
         self.config = config
         self.trunk_link = robot.frame_name("trunk")
         self.thigh_links = {side: robot.frame_name(f"{side}_thigh") for side in SIDES}
-        g = config.geometry
+        g = fitted_geometry(robot, config.geometry)
         self.hinges = {side: _mirror(g.hinge_in_trunk_m, side) for side in SIDES}
         self.trunk_anchors = {
             "shoulder_right": _mirror(g.shoulder_anchor_in_trunk_m, "right"),
@@ -73,6 +82,7 @@ class LumbarFrameMechanism:
             "back_pad": np.asarray(g.back_pad_anchor_in_trunk_m, dtype=float),
         }
         self.cuff_in_thigh = np.asarray(g.cuff_anchor_in_thigh_m, dtype=float)
+        self.frame_center = np.asarray(g.frame_center_in_trunk_m, dtype=float)
         # The cuffs in trunk coordinates with every joint at zero: the design posture.
         data = robot.create_data()
         q = robot.configuration(np.zeros(robot.n_joints))
@@ -117,7 +127,7 @@ class LumbarFrameMechanism:
         frame.add_freejoint(name="device_frame_free")
         frame.explicitinertial = True
         frame.mass = self.frame_mass_kg
-        frame.ipos = [-0.14, 0.0, 0.06]
+        frame.ipos = list(self.frame_center)
         frame.iquat = [1.0, 0.0, 0.0, 0.0]
         size = np.array([0.06, 0.34, 0.45])  # a backpack-sized box
         frame.inertia = [
@@ -126,10 +136,11 @@ class LumbarFrameMechanism:
             self.frame_mass_kg / 12.0 * (size[0] ** 2 + size[1] ** 2),
         ]
         visual = {"contype": 0, "conaffinity": 0, "group": 1, "mass": 0.0}
+        center = self.frame_center
         frame.add_geom(
             name="device_backpack",
             type=mujoco.mjtGeom.mjGEOM_BOX,
-            pos=[-0.14, 0.0, 0.1],
+            pos=[center[0], 0.0, center[2] + 0.04],
             size=[0.03, 0.12, 0.17],
             rgba=FRAME_RGBA,
             **visual,
@@ -138,14 +149,14 @@ class LumbarFrameMechanism:
             frame.add_site(name=f"device_frame_{name}", pos=list(point), size=[0.008, 0, 0])
             frame.add_geom(
                 type=mujoco.mjtGeom.mjGEOM_CAPSULE,
-                fromto=[-0.13, point[1] * 0.8, point[2], *point],
+                fromto=[center[0] + 0.01, point[1] * 0.8, point[2], *point],
                 size=[0.012, 0, 0],
                 rgba=PAD_RGBA,
                 **visual,
             )
         for side in SIDES:
             hinge = self.hinges[side]
-            top = np.array([-0.12, hinge[1] * 0.85, -0.02])
+            top = np.array([center[0] + 0.02, hinge[1] * 0.85, center[2] - 0.08])
             frame.add_geom(
                 type=mujoco.mjtGeom.mjGEOM_CAPSULE,
                 fromto=[*top, *hinge],

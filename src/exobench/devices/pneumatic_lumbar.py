@@ -26,6 +26,7 @@ from exobench.devices.pneumatic_kernel import (
     pneumatic_substeps,
 )
 from exobench.devices.pressure import PressureDynamics
+from exobench.robot.fit_lumbar_device import lumbar_device_fit
 from exobench.robot.model import RobotModel
 from exobench.sim.device import SimulatedDevice
 
@@ -130,9 +131,12 @@ class PneumaticLumbarDevice(SimulatedDevice):
         self.angles = np.zeros(2)
         self.contractions = np.zeros(2)
         # The compiled law's arguments, in its order (`pneumatic_lumbar_step`).
+        self.diameter_m = (
+            m.diameter_m if m.diameter_m is not None else lumbar_device_fit(robot).muscle_diameter_m
+        )
         self._muscle: MuscleParameters = (
             *self.geometry.parameters,
-            m.diameter_m,
+            self.diameter_m,
             self.braid_angle_rad,
         )
         self._pressure_law = (self.pressure.target_Pa, self.pressure.fill_s, self.pressure.vent_s)
@@ -187,7 +191,7 @@ class PneumaticLumbarDevice(SimulatedDevice):
                 name=f"device_muscle_{side}",
                 type=mujoco.mjtGeom.mjGEOM_CAPSULE,
                 fromto=[*bottom, *top],
-                size=[self.config.muscle.diameter_m / 2, 0, 0],
+                size=[self.diameter_m / 2, 0, 0],
                 rgba=[0.93, 0.8, 0.55, 1.0],
                 contype=0,
                 conaffinity=0,

@@ -129,7 +129,7 @@ def upper_body_inertia(
     block = np.array(
         [mass_matrix(robot, data, robot.configuration(a))[np.ix_(rows, rows)] for a in angles]
     )
-    return block + np.diag(armature[joints])
+    return np.asarray(block + np.diag(armature[joints]), dtype=float)
 
 
 def replay_measured_angles(

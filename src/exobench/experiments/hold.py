@@ -23,7 +23,7 @@ from exobench.experiments.sensor_table import sensor_columns
 from exobench.experiments.settle_windows import device_schedule, settle_windows
 from exobench.io.run_directory import run_directory, write_json
 from exobench.robot.model import RobotModel
-from exobench.sim.snapshot import render_snapshot, scene_xml
+from exobench.sim.snapshot import render_snapshot, scene_xml, view_scale
 
 
 def hold_scenario(config: HoldConfig) -> Scenario[FixedPlan]:
@@ -73,6 +73,7 @@ def run_hold(
                 elevation_deg=-18.0,
                 distance_m=2.3,
                 lookat_m=(0.0, 0.0, 0.6),
+                scale=view_scale(robot),
             )
             summary = replace(summary, snapshot=SnapshotFigures.of(shot))
         write_json(partial / "summary.json", summary.as_json())

@@ -192,7 +192,7 @@ def summarize_hold(robot: RobotModel, config: HoldConfig, run: ScenarioRun) -> H
     return HoldSummary(
         robot=robot.description.name,
         posture=config.posture.name,
-        posture_angles_rad=config.posture.values(),
+        posture_angles_rad=config.posture.values(robot.description),
         device=None if config.device is None else config.device.type,
         device_mass_kg=device_mass,
         load_kg_per_wrist=config.load_kg_per_wrist,

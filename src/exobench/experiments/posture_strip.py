@@ -9,7 +9,13 @@ import numpy as np
 from exobench.experiments.posture_recorder import RecordedPosture
 from exobench.motion.path import JointPath
 from exobench.sim.plant import MujocoPlant
-from exobench.sim.snapshot import PendingSnapshot, SnapshotResult, scene_xml, start_snapshot
+from exobench.sim.snapshot import (
+    PendingSnapshot,
+    SnapshotResult,
+    scene_xml,
+    start_snapshot,
+    view_scale,
+)
 
 
 def start_strip(plant: MujocoPlant, chosen: list[RecordedPosture], path: Path) -> PendingSnapshot:
@@ -24,6 +30,7 @@ def start_strip(plant: MujocoPlant, chosen: list[RecordedPosture], path: Path) -
         elevation_deg=-10.0,
         distance_m=2.6,
         lookat_m=(0.0, 0.0, 0.65),
+        scale=view_scale(plant.scene.robot),
     )
 
 

@@ -20,7 +20,7 @@ from exobench.robot.robot_config import RobotConfig
 from exobench.robot.standing_posture import solve_standing_posture
 from exobench.sim.config import SimConfig
 from exobench.sim.ground_truth import TRUTH_COLUMNS
-from exobench.sim.snapshot import render_snapshot, scene_xml
+from exobench.sim.snapshot import render_snapshot, scene_xml, view_scale
 
 
 class StandConfig(StrictConfig):
@@ -76,7 +76,10 @@ def run_stand(
         plot_stand(partial / "stand.png", robot, run.series, run.truth)
         if config.snapshot:
             shot = render_snapshot(
-                scene_xml(run.plant.scene.spec), run.plant.data.qpos, partial / "snapshot.png"
+                scene_xml(run.plant.scene.spec),
+                run.plant.data.qpos,
+                partial / "snapshot.png",
+                scale=view_scale(robot),
             )
             summary = replace(summary, snapshot=SnapshotFigures.of(shot))
         write_json(partial / "summary.json", summary.as_json())

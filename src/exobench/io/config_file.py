@@ -187,6 +187,9 @@ def _relative_paths(value: Any, keys: tuple[str | int, ...] = ()) -> list[tuple[
     elif isinstance(value, tuple | list):
         for index, item in enumerate(value):
             found += _relative_paths(item, (*keys, index))
+    elif isinstance(value, dict):
+        for key, item in value.items():
+            found += _relative_paths(item, (*keys, key))
     return found
 
 

@@ -33,7 +33,8 @@ class LiftMotionConfig(StrictConfig):
     """The built-in lift.
 
     Attributes:
-        bent: The start (and end) posture: waist bent 0.9 rad (52°), knees 1.0 rad.
+        bent: The start (and end) posture (the description's `lift_start`: on JVRC-1 the waist
+            bent 0.9 rad (52°), knees 1.0 rad).
         upright: The posture at the top.
         lift_duration_s: Duration of the lift [s].
         hold_duration_s: Duration of the hold at the top [s].
@@ -42,7 +43,7 @@ class LiftMotionConfig(StrictConfig):
         com_margin_m: Least distance from the centre of mass to the support polygon's edges [m].
     """
 
-    bent: PostureConfig = PostureConfig(name="bent", waist_pitch_rad=0.9, knee_rad=1.0)
+    bent: PostureConfig = PostureConfig(name="lift_start")
     upright: PostureConfig = PostureConfig(name="stand")
     lift_duration_s: float = Field(default=4.0, gt=0, le=60)
     hold_duration_s: float = Field(default=4.0, ge=0, le=60)
@@ -172,15 +173,17 @@ def _check_sample(
 def lift_trajectory(robot: RobotModel, config: LiftMotionConfig | None = None) -> JointTrajectory:
     """The lift for ``robot``, from the cache when it was solved before.
 
-    Cached in exobench's cache folder under a hash of the config and the robot (URDF, its
-    inertial parameters, point masses), as a trajectory file; the trajectory returned is always
-    the file's, so a cold and a warm cache give the same numbers.
+    Cached in exobench's cache folder under a hash of the config and the robot (URDF,
+    description, inertial parameters, point masses), as a trajectory file; the trajectory
+    returned is always the file's, so a cold and a warm cache give the same numbers.
     """
     config = config or LiftMotionConfig()
     key = json.dumps(
         {
             "config": config.model_dump(mode="json"),
             "urdf": str(robot.urdf_path),
+            # Its postures, standing arms and joint groups shape the lift as much as the URDF.
+            "description": robot.description.model_dump(mode="json"),
             "inertias": robot.inertial_parameters(),
             "masses": [(m.name, m.frame, m.mass_kg, m.offset_m) for m in robot.point_masses],
             "version": 1,

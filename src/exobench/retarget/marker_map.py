@@ -1,8 +1,8 @@
 """A marker map: how a recording's marker names find their places on the robot.
 
 The synthetic subject's Plug-in-Gait-like set works without a map. Any other set comes with a
-small YAML file; each entry names a built-in landmark (one of `JVRC1_LANDMARKS`, by its
-Plug-in-Gait name) or places the marker itself::
+small YAML file; each entry names a built-in landmark (one of the robot description's
+``landmarks``, by its Plug-in-Gait name) or places the marker itself::
 
     markers:
       L.ASIS: LASI                      # the recording's L.ASIS is the built-in LASI
@@ -22,19 +22,8 @@ from pydantic import Field
 
 from exobench.errors import MarkerMapError, format_choices
 from exobench.io.config_file import StrictConfig, load_config
-from exobench.retarget.landmarks import JVRC1_LANDMARKS, RobotLandmark
-
-
-class LandmarkPlacement(StrictConfig):
-    """A marker placed by hand on a robot link.
-
-    Attributes:
-        link: The robot link frame.
-        offset_m: Starting position in that frame [m].
-    """
-
-    link: str
-    offset_m: tuple[float, float, float]
+from exobench.retarget.landmarks import RobotLandmark
+from exobench.robot.landmark_placement import LandmarkPlacement
 
 
 class MarkerMap(StrictConfig):
@@ -48,8 +37,12 @@ class MarkerMap(StrictConfig):
     markers: dict[str, str | LandmarkPlacement] = Field(default_factory=dict)
     ignore: tuple[str, ...] = ()
 
-    def landmark(self, marker: str) -> RobotLandmark | None:
+    def landmark(self, marker: str, builtin: dict[str, RobotLandmark]) -> RobotLandmark | None:
         """The landmark of one marker; None when the marker is ignored.
+
+        Args:
+            marker: The recording's marker name.
+            builtin: The robot's built-in landmarks (`robot_landmarks`).
 
         Raises:
             MarkerMapError: If the marker is not mapped, or maps to an unknown landmark.
@@ -58,25 +51,32 @@ class MarkerMap(StrictConfig):
             return None
         entry = self.markers.get(marker)
         if entry is None:
-            if not self.markers and marker in JVRC1_LANDMARKS:
-                return JVRC1_LANDMARKS[marker]
+            if not self.markers and marker in builtin:
+                return builtin[marker]
             raise MarkerMapError(
                 f"marker '{marker}' is not in the marker map",
                 hint="map it to a landmark (markers: {NAME: LANDMARK}) or list it under ignore",
             )
         if isinstance(entry, LandmarkPlacement):
             return RobotLandmark(entry.link, entry.offset_m)
-        if entry not in JVRC1_LANDMARKS:
+        if entry not in builtin:
             raise MarkerMapError(
                 f"marker '{marker}' maps to unknown landmark '{entry}'",
-                hint=f"landmarks: {format_choices(sorted(JVRC1_LANDMARKS))}, or give "
+                hint=f"landmarks: {format_choices(sorted(builtin))}, or give "
                 "{link: ..., offset_m: [x, y, z]}",
             )
-        return JVRC1_LANDMARKS[entry]
+        return builtin[entry]
 
-    def landmarks(self, markers: tuple[str, ...]) -> dict[str, RobotLandmark]:
-        """The landmarks of a recording's markers, ignored ones left out, in recording order."""
-        placed = {name: self.landmark(name) for name in markers}
+    def landmarks(
+        self, markers: tuple[str, ...], builtin: dict[str, RobotLandmark]
+    ) -> dict[str, RobotLandmark]:
+        """The landmarks of a recording's markers, ignored ones left out, in recording order.
+
+        Args:
+            markers: The recording's marker names.
+            builtin: The robot's built-in landmarks (`robot_landmarks`).
+        """
+        placed = {name: self.landmark(name, builtin) for name in markers}
         return {name: landmark for name, landmark in placed.items() if landmark is not None}
 
 

@@ -30,10 +30,11 @@ from exobench.io.marker_data import MarkerData
 from exobench.motion.trajectory import JointTrajectory
 from exobench.retarget.feasibility import FeasibilityConfig, FeasibleMotion, make_feasible
 from exobench.retarget.identification import IdentificationResult, identify_morphing
+from exobench.retarget.landmarks import robot_landmarks
 from exobench.retarget.marker_map import load_marker_map
 from exobench.retarget.morphed_model import marker_sites
 from exobench.retarget.motion_quality import MotionQuality, assess_motion, at_pace
-from exobench.retarget.segments import JVRC1_SEGMENTS
+from exobench.retarget.segments import robot_segments
 from exobench.retarget.self_collision import SelfCollisionModel
 from exobench.retarget.static_torque_limit import contact_free_joints
 from exobench.retarget.up_axis import UpAxis, check_upright, to_z_up
@@ -280,14 +281,16 @@ def _retarget_markers(
     progress: Callable[[str], None] | None,
 ) -> RetargetResult:
     say = progress or (lambda _: None)
-    landmarks = load_marker_map(config.marker_map).landmarks(markers.names)
+    builtin = robot_landmarks(robot)
+    segments = robot_segments(robot)
+    landmarks = load_marker_map(config.marker_map).landmarks(markers.names, builtin)
     if len(landmarks) < 3:
         raise RetargetError(
             f"only {len(landmarks)} of the recording's markers are on the body",
             hint="map more markers to landmarks (see the marker map format in docs/retarget.md)",
         )
     model = robot.pinocchio
-    sites = marker_sites(model, landmarks, JVRC1_SEGMENTS)
+    sites = marker_sites(model, landmarks, segments)
     order = [markers.names.index(site.name) for site in sites]
     positions = to_z_up(markers.positions_m[:: config.frame_step][:, order], config.up_axis)
     trunk_link = robot.description.frames.get("trunk", "")
@@ -299,7 +302,7 @@ def _retarget_markers(
     q0 = _start_configuration(robot, [s.link for s in sites], positions[0])
     say(f"identifying the morphing and the motion ({positions.shape[0]} frames)")
     identification = identify_morphing(
-        model, sites, JVRC1_SEGMENTS, positions, q0, landmarks, progress=say
+        model, sites, segments, positions, q0, landmarks, progress=say
     )
     say("making the motion feasible on the robot")
     collisions = SelfCollisionModel(robot)

@@ -10,6 +10,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from exobench.errors import RetargetError
+from exobench.robot.model import RobotModel
+
 
 @dataclass(frozen=True)
 class MorphSegment:
@@ -24,12 +27,16 @@ class MorphSegment:
     joints: tuple[str, ...]
 
 
-JVRC1_SEGMENTS: tuple[MorphSegment, ...] = (
-    MorphSegment("pelvis", ("R_HIP_P", "L_HIP_P", "WAIST_Y")),
-    MorphSegment("thigh", ("R_KNEE", "L_KNEE")),
-    MorphSegment("shank", ("R_ANKLE_R", "L_ANKLE_R")),
-    MorphSegment("trunk", ("R_SHOULDER_P", "L_SHOULDER_P", "NECK_Y")),
-    MorphSegment("upper_arm", ("R_ELBOW_P", "L_ELBOW_P")),
-    MorphSegment("forearm", ("R_ELBOW_Y", "L_ELBOW_Y")),
-)
-"""JVRC-1's segments: hip width and waist height, thigh, shank, shoulder and neck height, arms."""
+def robot_segments(robot: RobotModel) -> tuple[MorphSegment, ...]:
+    """The robot's morphing segments: its description's ``morph_segments``.
+
+    Raises:
+        RetargetError: If its description defines none.
+    """
+    segments = robot.description.morph_segments
+    if not segments:
+        raise RetargetError(
+            f"{robot.description.name}'s description defines no morphing segments",
+            hint="add morph_segments (name: [joints]) to its robot description",
+        )
+    return tuple(MorphSegment(name, joints) for name, joints in segments.items())

@@ -361,6 +361,13 @@ def load_robot_model(
                 f"joint '{model.names[i]}' has {model.joints[i].nq} position coordinates",
                 hint="only revolute and prismatic joints are supported",
             )
+    for name, limit in description.effort_limits_Nm.items():
+        if not model.existJointName(name) or model.getJointId(name) < first:
+            raise UnknownJointError(
+                f"effort_limits_Nm names unknown joint '{name}'",
+                hint=f"valid joints: {format_choices(joint_names)}",
+            )
+        model.effortLimit[model.joints[model.getJointId(name)].idx_v] = limit
     check_physical_parameters(model, urdf_path, first)
 
     for group, names in description.joint_groups.items():
@@ -375,6 +382,29 @@ def load_robot_model(
             raise UnknownFrameError(
                 f"frame role '{role}' names unknown frame '{name}'",
                 hint="fix the robot description's frames",
+            )
+
+    for marker, placed in description.landmarks.items():
+        if not model.existFrame(placed.link):
+            raise UnknownFrameError(
+                f"landmark '{marker}' names unknown link '{placed.link}'",
+                hint="fix the robot description's landmarks",
+            )
+    for segment, names in description.morph_segments.items():
+        for name in names:
+            if name not in joint_names:
+                raise UnknownJointError(
+                    f"morphing segment '{segment}' names unknown joint '{name}'",
+                    hint=f"valid joints: {format_choices(joint_names)}",
+                )
+
+    base_joint = model.frames[2 if not fixed_base else 1].parentJoint
+    for role in ("imu_accelerometer", "imu_gyrometer"):
+        imu = description.frames.get(role)
+        if imu is not None and model.frames[model.getFrameId(imu)].parentJoint != base_joint:
+            raise RobotModelError(
+                f"{description.name}: the IMU frame '{imu}' ({role}) is not on the base link",
+                hint="the estimators read the IMU as the base's: name a frame rigid with it",
             )
 
     soles: dict[str, Sole] = {}

@@ -50,7 +50,7 @@ def solve_standing_posture(
 
     Args:
         model: The robot (its description must name legs and soles).
-        knee_rad: Knee flexion [rad]; the description's ``standing_knee_rad`` when omitted.
+        knee_rad: Knee flexion [rad]; the description's ``stand`` posture's when omitted.
         pelvis_pitch_rad: Forward pitch of the pelvis [rad] (all pitch axes +y).
         joints_rad: Other joint angles [rad], applied over the description's standing ones.
 
@@ -66,7 +66,7 @@ def solve_standing_posture(
             f"{description.name}: a standing posture needs right and left legs and soles",
             hint="add 'legs' and 'soles' to the robot description",
         )
-    knee = description.standing_knee_rad if knee_rad is None else knee_rad
+    knee = description.postures["stand"].knee_rad if knee_rad is None else knee_rad
     joints = np.zeros(model.n_joints)
     lower, upper = model.joint_position_limits()
     for name, angle in {**description.standing_joints_rad, **(joints_rad or {})}.items():

@@ -5,49 +5,24 @@ from __future__ import annotations
 from pydantic import Field, model_validator
 
 from exobench.io.config_file import MAX_SEED, StrictConfig
-
-
-class ServoGains(StrictConfig):
-    """Gains of one joint position servo, ``τ = clip(kp (q_ref − q) − kd q̇, ±effort limit)``.
-
-    Attributes:
-        kp_Nm_per_rad: Proportional gain [N·m/rad].
-        kd_Nms_per_rad: Derivative gain [N·m·s/rad].
-    """
-
-    kp_Nm_per_rad: float = Field(gt=0)
-    kd_Nms_per_rad: float = Field(ge=0)
-
-
-def _default_group_gains() -> dict[str, ServoGains]:
-    legs = ServoGains(kp_Nm_per_rad=3000.0, kd_Nms_per_rad=30.0)
-    arms = ServoGains(kp_Nm_per_rad=1000.0, kd_Nms_per_rad=10.0)
-    return {
-        "right_leg": legs,
-        "left_leg": legs,
-        "waist": legs,
-        "right_arm": arms,
-        "left_arm": arms,
-        "neck": ServoGains(kp_Nm_per_rad=300.0, kd_Nms_per_rad=3.0),
-        "right_hand": ServoGains(kp_Nm_per_rad=50.0, kd_Nms_per_rad=0.5),
-        "left_hand": ServoGains(kp_Nm_per_rad=50.0, kd_Nms_per_rad=0.5),
-    }
+from exobench.robot.servo_gains import ServoGains
 
 
 class ServoConfig(StrictConfig):
-    """HRP-4-like high-gain joint position servos, saturated at the URDF effort limits.
+    """High-gain joint position servos, saturated at the robot's effort limits.
 
     The gains of a joint come from ``joints`` if it is listed there, else from the first group in
-    ``groups`` that contains it, else from ``default``.
+    ``groups`` that contains it, else from the robot description's ``servo_gains`` (the robot's
+    own, HRP-4-like on JVRC-1), else from ``default``.
 
     Attributes:
-        default: Gains of joints in no listed group.
-        groups: Gains per joint group of the robot description.
+        default: Gains of joints in no group with gains.
+        groups: Gains per joint group of the robot description, over the description's own.
         joints: Gains per joint, overriding the groups.
     """
 
     default: ServoGains = ServoGains(kp_Nm_per_rad=1000.0, kd_Nms_per_rad=10.0)
-    groups: dict[str, ServoGains] = Field(default_factory=_default_group_gains)
+    groups: dict[str, ServoGains] = Field(default_factory=dict)
     joints: dict[str, ServoGains] = Field(default_factory=dict)
 
 

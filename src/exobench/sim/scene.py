@@ -18,8 +18,9 @@ from numpy.typing import NDArray
 
 from exobench.errors import SimulationError, UnknownFrameError, UnknownJointError, format_choices
 from exobench.robot.model import RobotModel
+from exobench.robot.servo_gains import ServoGains
 from exobench.robot.urdf import parse_urdf
-from exobench.sim.config import ServoGains, SimConfig
+from exobench.sim.config import SimConfig
 from exobench.sim.device import SimulatedDevice
 from exobench.sim.mesh_cache import mujoco_mesh
 
@@ -70,13 +71,19 @@ class Scene:
 
 
 def servo_gains(robot: RobotModel, config: SimConfig, joint: str) -> ServoGains:
-    """The servo gains of one joint: per-joint, else its first listed group, else the default."""
+    """The servo gains of one joint (`ServoConfig`'s order).
+
+    Per joint, else the config's first group that holds it, else the description's, else the
+    config's default.
+    """
     servo = config.servo
     if joint in servo.joints:
         return servo.joints[joint]
-    for group, gains in servo.groups.items():
-        if joint in robot.description.joint_groups.get(group, ()):
-            return gains
+    groups = robot.description.joint_groups
+    for by_group in (servo.groups, robot.description.servo_gains):
+        for group, gains in by_group.items():
+            if joint in groups.get(group, ()):
+                return gains
     return servo.default
 
 

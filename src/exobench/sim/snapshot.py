@@ -16,7 +16,10 @@ from typing import Any
 
 import mujoco
 import numpy as np
+import pinocchio as pin
 from numpy.typing import NDArray
+
+from exobench.robot.model import RobotModel
 
 GL_BACKENDS = ("egl", "osmesa")
 
@@ -123,6 +126,7 @@ def start_snapshot(
     elevation_deg: float = -15.0,
     distance_m: float = 2.8,
     lookat_m: tuple[float, float, float] = (0.0, 0.0, 0.75),
+    scale: float = 1.0,
 ) -> PendingSnapshot:
     """Start rendering the scene in configuration ``qpos`` to a PNG file; return at once.
 
@@ -137,13 +141,37 @@ def start_snapshot(
         elevation_deg: Camera elevation [deg].
         distance_m: Camera distance from ``lookat_m`` [m].
         lookat_m: Point the camera looks at [m].
+        scale: The robot's size against JVRC-1's (`view_scale`): distance and point scale
+            with it, so that every robot fills the picture alike [-].
 
     Returns:
         The render under way; its `PendingSnapshot.result` waits for it.
     """
-    camera = [azimuth_deg, elevation_deg, distance_m, *lookat_m]
+    camera = [azimuth_deg, elevation_deg, scale * distance_m, *(scale * c for c in lookat_m)]
     arguments = [str(width), str(height), *(str(c) for c in camera)]
     return PendingSnapshot(model_xml, qpos, path, arguments)
+
+
+JVRC1_FRAME_HEIGHT_M = 1.5887
+"""JVRC-1's highest frame above its soles with all joints at zero [m]: the cameras' reference."""
+
+
+def view_scale(robot: RobotModel) -> float:
+    """How large the robot is against JVRC-1: its highest frame above the soles, all joints 0 [-].
+
+    A robot without soles (on a stand) is framed as JVRC-1.
+    """
+    if set(robot.soles) != {"right", "left"}:
+        return 1.0
+    data = robot.create_data()
+    pin.framesForwardKinematics(
+        robot.pinocchio, data, robot.configuration(np.zeros(robot.n_joints))
+    )
+    soles = np.mean(
+        [data.oMf[robot.frame_id(f"{side}_sole")].translation[2] for side in robot.soles]
+    )
+    top = max(float(placement.translation[2]) for placement in data.oMf)
+    return (top - float(soles)) / JVRC1_FRAME_HEIGHT_M
 
 
 def render_snapshot(

@@ -527,6 +527,7 @@ def _cmd_chain(args: argparse.Namespace) -> int:
         target_pressure_MPa=args.pressure_MPa,
         duration_s=args.duration_s,
     )
+    config = _apply_robot(config, args)
     summary = run_person_to_robot(
         args.out,
         args.session,
@@ -548,7 +549,7 @@ def _cmd_retarget(args: argparse.Namespace) -> int:
     from exobench.retarget.recording import file_recording, session_recording
     from exobench.retarget.retargeting import RetargetConfig
     from exobench.retarget.trial_retargeting import retarget_recording
-    from exobench.robot.robot_config import RobotConfig
+    from exobench.robot.robot_config import RobotConfig, robot_choice
 
     if args.input.suffix.lower() in (".yaml", ".yml"):
         if args.trial is None:
@@ -572,9 +573,10 @@ def _cmd_retarget(args: argparse.Namespace) -> int:
         up_axis=args.up_axis,
     )
     check_new_run_directory(args.out, args.overwrite, _inputs(args))
+    robot = robot_choice(args.robot) if args.robot is not None else RobotConfig()
     done = retarget_recording(
         recording,
-        RobotConfig().load(False, 0.0),
+        robot.load(False, 0.0),
         config,
         device=args.device,
         input_name=str(args.input),
@@ -845,6 +847,7 @@ def build_parser() -> argparse.ArgumentParser:
         choices=["x", "y", "z", "-x", "-y", "-z"],
         help="the recording's vertical axis (y for OpenSim-style TRC files)",
     )
+    retarget.add_argument("--robot", help=ROBOT_HELP)
     retarget.add_argument("--out", type=Path, required=True, help="run directory to create")
     retarget.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
     retarget.add_argument("--quiet", action="store_true", help="no progress lines")
@@ -864,6 +867,7 @@ def build_parser() -> argparse.ArgumentParser:
     chain.add_argument("--trial", default="stoop_5kg_device", help="the trial (with the device)")
     chain.add_argument("--pressure-MPa", type=float, default=0.5, help="the device's pressure")
     chain.add_argument("--duration-s", type=float, default=28.0, help="length of each step [s]")
+    chain.add_argument("--robot", help=ROBOT_HELP)
     chain.add_argument("--out", type=Path, required=True, help="run directory to create")
     chain.add_argument("--overwrite", action="store_true", help="replace --out if it exists")
     chain.add_argument("--quiet", action="store_true", help="no progress lines")

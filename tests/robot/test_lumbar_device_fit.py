@@ -9,10 +9,10 @@ import pytest
 from exobench.robot.bundled_robots import robot_description
 from exobench.robot.fit_lumbar_device import (
     REFERENCE_MUSCLE_DIAMETER_M,
-    REFERENCE_WAIST_GRAVITY_TORQUE_NM,
+    REFERENCE_UPPER_BODY_MOMENT_NM,
     fit_lumbar_device,
     lumbar_device_fit,
-    waist_gravity_torque_Nm,
+    upper_body_moment_Nm,
 )
 from exobench.robot.model import load_robot_model
 from tests.robot.test_bundled_robots import ROBOTS, _needs_provider
@@ -27,9 +27,7 @@ POINTS = (
 
 
 def test_the_reference_torque_is_jvrc1s(jvrc):
-    assert waist_gravity_torque_Nm(jvrc) == pytest.approx(
-        REFERENCE_WAIST_GRAVITY_TORQUE_NM, abs=0.05
-    )
+    assert upper_body_moment_Nm(jvrc) == pytest.approx(REFERENCE_UPPER_BODY_MOMENT_NM, abs=0.05)
 
 
 def test_the_fit_lands_within_a_centimetre_of_jvrc1s_hand_fit(jvrc):
@@ -67,6 +65,6 @@ def test_each_robot_gets_a_fit_on_its_body(name):
     assert hinge[1] > hip_in_trunk[1] + 0.04
     assert fit.back_pad_anchor_in_trunk_m[0] < 0.0
     assert fit.shoulder_anchor_in_trunk_m[2] > fit.back_pad_anchor_in_trunk_m[2] > hinge[2]
-    # The muscles grow with the square root of the waist's need.
-    ratio = waist_gravity_torque_Nm(robot) / REFERENCE_WAIST_GRAVITY_TORQUE_NM
+    # The muscles grow with the square root of what the hinges hold up.
+    ratio = upper_body_moment_Nm(robot) / REFERENCE_UPPER_BODY_MOMENT_NM
     assert fit.muscle_diameter_m == pytest.approx(REFERENCE_MUSCLE_DIAMETER_M * np.sqrt(ratio))

@@ -47,12 +47,14 @@ class PersonToRobotConfig(StrictConfig):
         target_pressure_MPa: The pneumatic device's pressure on the robot [MPa].
         duration_s: Length of each evaluation step [s].
         retarget: How the trial is retargeted.
+        robot: The robot it is put on.
     """
 
     trial: str = "stoop_5kg_device"
     target_pressure_MPa: float = Field(default=0.5, ge=0.0, le=1.0)
     duration_s: float = Field(default=28.0, gt=0.0, le=600.0)
     retarget: RetargetConfig = RetargetConfig()
+    robot: RobotConfig = RobotConfig()
 
 
 def run_person_to_robot(
@@ -95,7 +97,7 @@ def run_person_to_robot(
         recording = session_recording(session, config.trial)
         done = retarget_recording(
             recording,
-            RobotConfig().load(False, 0.0),
+            config.robot.load(False, 0.0),
             config.retarget,
             input_name=str(session),
             progress=say,
@@ -119,6 +121,7 @@ def run_person_to_robot(
                 trajectory=folder / "retarget" / "trajectory.csv", own_share=share_file
             ),
             duration_s=config.duration_s,
+            robot=config.robot,
         )
         run_evaluation(evaluation, folder / "robot", show_progress=progress is not None)
         # The evaluation ran on the partial folder's files; its config names them where they
@@ -131,6 +134,8 @@ def run_person_to_robot(
             folder / "robot" / "config.yaml", evaluation.model_copy(update={"motion": motion})
         )
         robot = json.loads((folder / "robot" / "summary.json").read_text())
-        summary = person_to_robot_report(folder, config.trial, human, retargeted, robot)
+        summary = person_to_robot_report(
+            folder, config.trial, human, retargeted, robot, config.robot.load(False, 0.0)
+        )
         write_json(folder / "summary.json", summary)
     return summary

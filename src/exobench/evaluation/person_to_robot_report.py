@@ -18,13 +18,18 @@ from numpy.typing import NDArray
 from exobench.io.timeseries import read_timeseries_csv
 from exobench.motion.recorded_motion import RecordedMotionConfig, lift_hold_lower_frames
 from exobench.motion.trajectory import JointTrajectory
+from exobench.robot.model import RobotModel
 from exobench.robot.robot_config import RobotConfig
 
 FloatArray = NDArray[np.float64]
 
 
 def person_time_of_path(
-    trajectory: JointTrajectory, config: RecordedMotionConfig, x: FloatArray, time_scale: float
+    trajectory: JointTrajectory,
+    config: RecordedMotionConfig,
+    x: FloatArray,
+    time_scale: float,
+    robot: RobotModel | None = None,
 ) -> FloatArray:
     """The person's time [s] of path parameters ``x`` (NaN in the hold).
 
@@ -33,8 +38,9 @@ def person_time_of_path(
         config: How it was made into the sequence.
         x: Path parameters [-].
         time_scale: How much slower the retargeted trajectory is than the person [-].
+        robot: The robot it was retargeted to (JVRC-1 when omitted).
     """
-    robot = RobotConfig().load(False, 0.0)
+    robot = robot if robot is not None else RobotConfig().load(False, 0.0)
     sequence, frames = lift_hold_lower_frames(robot, trajectory, config)
     position = np.clip(x, 0.0, 1.0) * (sequence.times_s.size - 1)
     below = np.floor(position).astype(int)
@@ -54,6 +60,7 @@ def person_to_robot_report(
     human: dict[str, Any],
     retargeted: dict[str, Any],
     robot: dict[str, Any],
+    model: RobotModel | None = None,
 ) -> dict[str, Any]:
     """Draw ``person_and_robot.png`` and return the chain's summary.
 
@@ -63,7 +70,9 @@ def person_to_robot_report(
         human: The human analysis's summary.
         retargeted: The retargeting's summary.
         robot: The evaluation's summary.
+        model: The robot (JVRC-1 when omitted).
     """
+    model = model if model is not None else RobotConfig().load(False, 0.0)
     condition = robot["condition_names"][0]
     person = human["trials"][trial]
     waist = (robot[condition].get("assist") or {}).get("waist") or {}
@@ -93,7 +102,7 @@ def person_to_robot_report(
     summary["verdict"] = (
         "ok" if all(v == "ok" for v in verdicts) else "; ".join(v for v in verdicts if v != "ok")
     )
-    _plot(folder, trial, condition, retargeted["time_scale"], summary)
+    _plot(folder, trial, condition, retargeted["time_scale"], summary, model)
     return summary
 
 
@@ -103,7 +112,12 @@ def _column(path: Path, name: str) -> FloatArray:
 
 
 def _plot(
-    folder: Path, trial: str, condition: str, time_scale: float, summary: dict[str, Any]
+    folder: Path,
+    trial: str,
+    condition: str,
+    time_scale: float,
+    summary: dict[str, Any],
+    robot: RobotModel,
 ) -> None:
     import matplotlib
 
@@ -116,11 +130,12 @@ def _plot(
     needed, own = _column(table, "tauDyn_Nm"), _column(table, "tauJoint_Nm")
     runs = folder / "robot" / "conditions" / condition
     x = _column(runs / "controller.csv", "x")
-    assist = _column(runs / "assist.csv", "assist_WAIST_P_Nm")
-    truth = _column(runs / "device_truth.csv", "device_tau_WAIST_P_Nm")
+    waist = robot.description.waist_pitch_joint or ""
+    assist = _column(runs / "assist.csv", f"assist_{waist}_Nm")
+    truth = _column(runs / "device_truth.csv", f"device_tau_{waist}_Nm")
     trajectory = JointTrajectory.load(folder / "retarget" / "trajectory.csv")
     on_person = person_time_of_path(
-        trajectory, RecordedMotionConfig(trajectory=Path()), x, time_scale
+        trajectory, RecordedMotionConfig(trajectory=Path()), x, time_scale, robot
     )
     n = min(on_person.size, assist.size, truth.size)
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
@@ -131,14 +146,15 @@ def _plot(
     top.set_title(f"{trial}: the person and the robot on the person's time")
     top.legend(fontsize=8)
     top.grid(alpha=0.3)
-    # JVRC-1's waist: extension is negative; drawn as extension positive beside the person.
+    # The robot's waist (pitch axis +y): extension is negative; drawn as extension positive
+    # beside the person.
     bottom.plot(on_person[:n], -assist[:n], ".", ms=2, label="robot: extracted assist (step 2 − 1)")
     bottom.plot(on_person[:n], -truth[:n], ".", ms=2, label="robot: the device's torque (truth)")
     robot = summary["robot"]
     error = robot["waist_truth_rms_error_pct"]
     note = f"verdict {robot['verdict']}" + (f", {error:.1f} % RMS vs truth" if error else "")
     bottom.set_title(note, fontsize=9)
-    bottom.set_ylabel("robot, WAIST_P [N·m]\n(+ = extension)")
+    bottom.set_ylabel(f"robot, {waist} [N·m]\n(+ = extension)")
     bottom.set_xlabel("the person's time [s] (the robot's hold left out)")
     bottom.legend(fontsize=8, markerscale=4)
     bottom.grid(alpha=0.3)

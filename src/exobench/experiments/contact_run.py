@@ -447,11 +447,17 @@ def check_probe_point(robot: RobotModel, probe: ContactProbeConfig, meshes: Link
 
 
 def contact_thresholds(
-    config: ContactScenarioConfig, show_progress: bool = False
+    config: ContactScenarioConfig, show_progress: bool = False, check_probes: bool = True
 ) -> tuple[RobotModel, FloatArray]:
     """The robot as the estimator knows it, and the link search's thresholds for it.
 
     From the contact-free run (and the calibration sweep's friction when asked for).
+
+    Args:
+        config: The scenario.
+        show_progress: Show a progress bar.
+        check_probes: Check that the scenario's probes touch their links (a sweep, which puts
+            its own probes on the robot's meshes, skips its scenario's default one).
 
     Raises:
         InvalidParameterError: If the robot is on a stand.
@@ -463,7 +469,7 @@ def contact_thresholds(
         )
     robot = config.robot.load_believed(False, 0.0)
     meshes = LinkMeshes(robot)
-    for probe in config.all_probes:
+    for probe in config.all_probes if check_probes else ():
         check_probe_point(robot, probe, meshes)
     _, calibration = _monitored_run(
         config,

@@ -166,7 +166,7 @@ def run_contact_sweep(
     duration = max(config.scenario.duration_s, longest)
     scenario = config.scenario.model_copy(update={"estimator": estimator, "duration_s": duration})
     with run_directory(out, overwrite) as folder:
-        robot, thresholds = contact_thresholds(scenario, show_progress)
+        robot, thresholds = contact_thresholds(scenario, show_progress, check_probes=False)
         meshes = LinkMeshes(robot)
         cases = random_pushes(robot, meshes, config)
         rows: list[dict[str, Any]] = []

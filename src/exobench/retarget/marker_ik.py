@@ -40,6 +40,10 @@ def _clip_joints(model: pin.Model, q: FloatArray) -> FloatArray:
     return q
 
 
+MAX_HALVINGS = 6
+"""How often `fit_frame` halves a step that does not lower the markers' error."""
+
+
 def fit_frame(
     morphed: MorphedModel,
     targets: FloatArray,
@@ -69,8 +73,8 @@ def fit_frame(
     q = _clip_joints(model, q0)
     diagonal = np.arange(model.nv)
     lower, upper = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
+    positions, jacobians = morphed.marker_jacobians(q)
     for _ in range(iterations):
-        positions, jacobians = morphed.marker_jacobians(q)
         error = (goal - positions[seen]).reshape(-1)
         jacobian = jacobians[seen].reshape(-1, model.nv)
         # Joints at a limit and pushed outwards are held (active set), the rest move.
@@ -87,9 +91,21 @@ def fit_frame(
             step[free] = np.linalg.solve(normal[np.ix_(free, free)], gradient[free])
         else:
             step = np.linalg.solve(normal, gradient)
-        q = _clip_joints(model, pin.integrate(model, q, step))
         if np.max(np.abs(jacobian @ step)) < tolerance_m:
-            break
+            return _clip_joints(model, pin.integrate(model, q, step))
+        # Far from the markers (a robot much smaller than the person, arms the other way) a
+        # full step can overshoot: it is halved until it lowers the error, or the fit stops.
+        cost = float(error @ error)
+        for _ in range(MAX_HALVINGS + 1):
+            trial = _clip_joints(model, pin.integrate(model, q, step))
+            trial_positions, trial_jacobians = morphed.marker_jacobians(trial)
+            trial_error = goal - trial_positions[seen]
+            if float(np.sum(trial_error**2)) < cost:
+                break
+            step = step / 2.0
+        else:
+            return q
+        q, positions, jacobians = trial, trial_positions, trial_jacobians
     return q
 
 

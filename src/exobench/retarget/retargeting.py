@@ -19,7 +19,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import pinocchio as pin
 from numpy.typing import NDArray
 from pydantic import Field
 from threadpoolctl import threadpool_limits
@@ -113,8 +112,16 @@ class RetargetResult:
 
 
 def _start_configuration(robot: RobotModel, links: list[str], first: FloatArray) -> FloatArray:
-    """The robot at rest with its base where the recording's pelvis markers start."""
-    q0: FloatArray = np.asarray(pin.neutral(robot.pinocchio), dtype=float)
+    """The robot at rest with its base where the recording's pelvis markers start.
+
+    At rest its joints are at zero but for the description's ``standing_joints_rad`` (the arms
+    beside the body): a robot whose zero posture holds the forearms level (G1) would otherwise
+    start the marker fit far from a person's hanging arms.
+    """
+    joints = np.zeros(robot.n_joints)
+    for name, angle in robot.description.standing_joints_rad.items():
+        joints[robot.joint_index(name)] = angle
+    q0: FloatArray = np.asarray(robot.configuration(joints), dtype=float)
     pelvis_link = robot.description.frames.get("pelvis", "")
     pelvis = [k for k, link in enumerate(links) if link == pelvis_link]
     seen = [k for k in pelvis if np.all(np.isfinite(first[k]))]

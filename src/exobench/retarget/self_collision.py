@@ -21,8 +21,12 @@ from exobench.robot.standing_posture import solve_standing_posture
 
 FloatArray = NDArray[np.float64]
 
-TOUCHING_AT_REST_M = 0.005
-"""Pairs closer than this in the standing posture are taken as touching by design [m]."""
+TOUCHING_AT_REST_M = 0.011
+"""Pairs closer than this in the standing posture are taken as touching by design [m].
+
+Above the feasibility barrier's 1 cm (`FeasibilityConfig.self_collision_min_m`): a pair that
+rests closer than the barrier keeps (G1's elbow and wrist hulls, 9.5 mm) would make every step's
+QP infeasible from the start, and the barrier would yield everywhere."""
 
 
 @dataclass(frozen=True)

@@ -4,8 +4,8 @@ A lab fits a lumbar device to its wearer: hinges beside the hips, shoulder strap
 on the back, cuffs on the front of the thighs, muscles strong enough for the wearer's trunk. A
 robot description may give the fit (JVRC-1's is the one its validated demo was built with);
 otherwise `fit_lumbar_device` takes it from the robot's body dimensions, with all joints at
-zero: the hip and shoulder joints, the trunk's, pelvis's and thighs' meshes, and the gravity
-torque at the waist in the ``lift_start`` posture.
+zero: the hip and shoulder joints, the trunk's, pelvis's and thighs' meshes, and the upper body's
+gravity moment about the hips in the ``lift_start`` posture.
 """
 
 from __future__ import annotations
@@ -17,7 +17,6 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from exobench.errors import RobotModelError
-from exobench.robot.dynamics import gravity_torques
 from exobench.robot.lumbar_device_fit import LumbarDeviceFit
 from exobench.robot.mesh_file import read_mesh_file
 from exobench.robot.model import RobotModel, load_robot_model
@@ -26,11 +25,13 @@ from exobench.robot.robot_config import wrist_loads
 
 FloatArray = NDArray[np.float64]
 
+GRAVITY_M_S2 = 9.81
+
 REFERENCE_MUSCLE_DIAMETER_M = 0.032
 """The McKibben muscles' diameter on JVRC-1 [m] (the thesis's device, sized there)."""
 
-REFERENCE_WAIST_GRAVITY_TORQUE_NM = 91.6
-"""JVRC-1's gravity torque at the waist pitch joint in its ``lift_start`` posture with 2 kg at
+REFERENCE_UPPER_BODY_MOMENT_NM = 91.6
+"""JVRC-1's upper body's gravity moment about its hips in its ``lift_start`` posture with 2 kg at
 each wrist [N·m]: what the reference muscles carry (`tests/robot/test_lumbar_device_fit.py`
 checks it)."""
 
@@ -72,25 +73,37 @@ def _link_vertices(robot: RobotModel, link: str) -> FloatArray:
     return np.concatenate(points)
 
 
-def waist_gravity_torque_Nm(robot: RobotModel) -> float:
-    """The waist's gravity torque in the ``lift_start`` posture with the reference loads [N·m].
+def upper_body_moment_Nm(robot: RobotModel) -> float:
+    """The upper body's gravity moment about the hips in ``lift_start``, reference loads [N·m].
 
-    The loads at the wrists are `REFERENCE_WRIST_LOAD_FRACTION` of the robot's own mass (point
-    masses it carries now left out), so a robot of half JVRC-1's mass lifts half the load. The
-    torque is unsigned.
+    The upper body is everything the first waist joint carries (trunk, head, arms, the loads at
+    the wrists); the moment is its weight times its centre of mass's lead on the hip joints'
+    midpoint, in the sagittal plane: what the device's hinges, beside the hips, hold up. The
+    loads are `REFERENCE_WRIST_LOAD_FRACTION` of the robot's own mass at each wrist (point masses
+    it carries now left out), so a robot of half JVRC-1's mass lifts half the load.
     """
-    waist = robot.description.waist_pitch_joint
-    if waist is None:
+    waist = robot.description.joint_groups.get("waist", ())
+    if not waist or set(robot.description.legs) != {"right", "left"}:
         raise RobotModelError(
-            f"{robot.description.name} names no waist pitch joint",
-            hint="set waist_pitch_joint in the robot description",
+            f"{robot.description.name} names no waist group or no legs",
+            hint="give joint_groups.waist and legs in the robot description",
         )
     # The robot alone, whatever it carries now (the evaluation's loads, a device's mass).
     bare = load_robot_model(robot.description, fixed_base=robot.fixed_base)
     loaded = bare.with_point_masses(wrist_loads(REFERENCE_WRIST_LOAD_FRACTION * bare.total_mass_kg))
     posture = PostureConfig(name="lift_start").solve(loaded)
-    torques = gravity_torques(loaded, loaded.create_data(), posture.q)
-    return abs(float(torques[loaded.base_dofs + loaded.joint_index(waist)]))
+    model = loaded.pinocchio
+    data = model.createData()
+    pin.centerOfMass(model, data, posture.q, True)
+    first = model.getJointId(waist[0])
+    hips = np.mean(
+        [
+            data.oMi[model.getJointId(leg.hip)].translation
+            for leg in loaded.description.legs.values()
+        ],
+        axis=0,
+    )
+    return abs(float(data.mass[first] * GRAVITY_M_S2 * (data.com[first][0] - hips[0])))
 
 
 def fit_lumbar_device(robot: RobotModel) -> LumbarDeviceFit:
@@ -101,8 +114,9 @@ def fit_lumbar_device(robot: RobotModel) -> LumbarDeviceFit:
     straps on the back's surface, halfway out to the shoulder joints, 1 cm below them; the back
     pad on the spine at `BACK_PAD_HEIGHT_FRACTION` of the way from hips to shoulders; each cuff
     on the thigh's front surface at `CUFF_HEIGHT_FRACTION` of the way to the knee. The muscles'
-    diameter grows with the square root of the waist's gravity torque (a McKibben muscle's force
-    goes with ``D₀²``), from the reference device on JVRC-1. On JVRC-1 this lands within about a
+    diameter grows with the square root of the upper body's gravity moment about the hips
+    (`upper_body_moment_Nm`; a McKibben muscle's force goes with ``D₀²``), from the reference
+    device on JVRC-1. On JVRC-1 this lands within about a
     centimetre of the fit its description gives.
 
     Args:
@@ -161,7 +175,7 @@ def fit_lumbar_device(robot: RobotModel) -> LumbarDeviceFit:
     cuff_z = float(hip_in_thigh[2]) - CUFF_HEIGHT_FRACTION * thigh_length
     cuff = (float(thigh_own[:, 0].max()) + CUFF_CLEARANCE_M, 0.0, cuff_z)
     center = tuple(p + o for p, o in zip(back_pad, FRAME_CENTER_BEHIND_PAD_M, strict=True))
-    ratio = waist_gravity_torque_Nm(robot) / REFERENCE_WAIST_GRAVITY_TORQUE_NM
+    ratio = upper_body_moment_Nm(robot) / REFERENCE_UPPER_BODY_MOMENT_NM
     return LumbarDeviceFit(
         hinge_in_trunk_m=hinge,
         shoulder_anchor_in_trunk_m=shoulder_strap,

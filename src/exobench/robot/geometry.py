@@ -21,7 +21,10 @@ def load_geometry(robot: RobotModel, kind: pin.GeometryType) -> pin.GeometryMode
     dirs = [str(p.parent) for p in folders] + [str(p) for p in folders]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        geometry = pin.buildGeomFromUrdf(robot.pinocchio, str(robot.urdf_path), kind, dirs)
+        # By keyword: given by position, the folders are taken for a geometry model to fill.
+        geometry = pin.buildGeomFromUrdf(
+            robot.pinocchio, str(robot.urdf_path), kind, package_dirs=dirs
+        )
     if geometry.ngeoms == 0:
         element = "collision" if kind == pin.GeometryType.COLLISION else "visual"
         raise RobotModelError(

@@ -16,7 +16,7 @@ trimesh), each in its joint's frame, read once per link.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal, cast
+from typing import Any, Literal, cast
 
 import numpy as np
 import pinocchio as pin
@@ -55,6 +55,26 @@ class ContactPoint:
     on_subtree: bool
 
 
+def _primitive_mesh(shape: Any) -> trimesh.Trimesh | None:
+    """A URDF ``<box>``, ``<cylinder>`` or ``<sphere>`` as a mesh (None: the shape is a mesh).
+
+    Pinocchio reads them as Coal shapes with ``meshPath`` ``BOX``, ``CYLINDER``, ``SPHERE``.
+    """
+    name = type(shape).__name__
+    if name == "Box":
+        box = trimesh.creation.box(extents=2.0 * np.asarray(shape.halfSide))
+        return cast(trimesh.Trimesh, box)
+    if name == "Cylinder":
+        radius, half = float(shape.radius), float(shape.halfLength)
+        return cast(trimesh.Trimesh, trimesh.creation.cylinder(radius=radius, height=2.0 * half))
+    if name == "Sphere":
+        return cast(trimesh.Trimesh, trimesh.creation.icosphere(radius=float(shape.radius)))
+    if name == "Capsule":
+        radius, half = float(shape.radius), float(shape.halfLength)
+        return trimesh.creation.capsule(height=2.0 * half, radius=radius)
+    return None
+
+
 class LinkMeshes:
     """The robot's visual meshes by link, each in its joint's frame (read on first use).
 
@@ -89,6 +109,11 @@ class LinkMeshes:
         if joint not in self._meshes:
             parts = []
             for item in self._objects.get(joint, []):
+                primitive = _primitive_mesh(item.geometry)
+                if primitive is not None:
+                    primitive.apply_transform(item.placement.homogeneous)
+                    parts.append(primitive)
+                    continue
                 if not item.meshPath:
                     continue
                 mesh = read_mesh_file(item.meshPath)

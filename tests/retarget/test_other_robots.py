@@ -1,0 +1,45 @@
+"""The synthetic person's stoop lift retargeted to Unitree G1, a robot a third smaller.
+
+G1's zero posture holds the forearms level, its thigh, upper arm and forearm are two joint
+placements each, and two of its arm hulls rest 9.5 mm apart: the marker fit starts from the
+arms hanging, segments stretch every placement they name, and the self-collision barrier leaves
+pairs that touch by design alone.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from exobench.retarget.recording import session_recording
+from exobench.retarget.retargeting import RetargetConfig, retarget_markers
+from exobench.retarget.robot_loads import WornDeviceMass, robot_load_kg, with_load_and_device
+from exobench.robot.bundled_robots import robot_description
+from exobench.robot.model import load_robot_model
+from tests.robot.test_bundled_robots import _needs_provider
+
+
+@pytest.mark.slow
+def test_the_stoop_lift_on_g1_is_feasible_and_close_to_the_person(stoop_5kg_session):
+    _needs_provider("g1")
+    g1 = load_robot_model(robot_description("g1"))
+    recording = session_recording(stoop_5kg_session, "stoop_5kg_device")
+    load = robot_load_kg(recording.load_kg, recording.person_mass_kg, g1.total_mass_kg)
+    robot = with_load_and_device(g1, load, WornDeviceMass())
+    result = retarget_markers(recording.markers, robot, RetargetConfig(frame_step=2))
+    quality = result.quality
+    assert result.verdict == "ok", result.verdict
+    assert result.identification.marker_rms_m <= 0.02
+    assert quality.limit_violations == 0 and quality.velocity_violations == 0
+    assert quality.torque_ratio_max <= 1.0
+    assert quality.com_margin_min_m >= 0.01 and quality.zmp_margin_min_m >= 0.01
+    assert quality.foot_slip_max_m <= 0.002 and quality.self_collision_min_m >= 0.0
+    # A person a third taller than the robot: every segment stretched.
+    scales = result.identification.morphing.scales
+    assert all(scale > 1.0 for scale in scales.values()), scales
+    waist = robot.joint_names.index("waist_pitch_joint")
+    hip = robot.joint_names.index("right_hip_pitch_joint")
+    bend = result.trajectory.positions_rad[:, [waist, hip]]
+    # The robot bends as the person does, at the hips (flexion negative) and the waist.
+    assert np.degrees(bend[:, 0].max() - bend[0, 0]) > 5.0
+    assert np.degrees(bend[0, 1] - bend[:, 1].min()) > 20.0

@@ -54,3 +54,65 @@ def random_state(robot, rng):
     quat /= np.linalg.norm(quat)
     q = robot.configuration(joints, rng.normal(size=3), quat)
     return q, rng.normal(size=robot.nv), rng.normal(size=robot.nv)
+
+
+def no_contact_scene(robot, armature):
+    """The robot's MuJoCo scene with contacts and constraints off, every joint's armature set."""
+    import mujoco
+
+    from exobench.sim.config import JointDynamics, JointDynamicsConfig, SimConfig
+    from exobench.sim.scene import build_scene
+
+    config = SimConfig(
+        fixed_base=robot.fixed_base,
+        joints=JointDynamicsConfig(
+            default=JointDynamics(armature_kgm2=armature, damping_Nms_per_rad=0.0)
+        ),
+    )
+    scene = build_scene(robot, config)
+    scene.model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
+    scene.model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
+    return scene
+
+
+def with_armature(robot, armature):
+    """The same robot model with ``armature`` on every joint, as MuJoCo's scene has it."""
+    from exobench.robot.model import RobotModel
+
+    model = pin.Model(robot.pinocchio)
+    model.armature[robot.base_dofs :] = armature
+    return RobotModel(
+        robot.description,
+        model,
+        robot.fixed_base,
+        robot.meshes,
+        robot.soles,
+        robot.point_masses,
+        robot.joint_names,
+    )
+
+
+def largest_inverse_dynamics_gap(robot, armature, seed, states=20):
+    """Pinocchio's RNEA against MuJoCo's ``mj_inverse`` on random states: the largest gap.
+
+    Returns:
+        The largest ``|τ_pin − τ_mj| / |τ_pin|`` over the states [-].
+    """
+    import mujoco
+
+    from exobench.robot.dynamics import inverse_dynamics
+
+    scene = no_contact_scene(robot, armature)
+    pin_robot = with_armature(robot, armature)
+    data = pin_robot.create_data()
+    mj_data = mujoco.MjData(scene.model)
+    rng = np.random.default_rng(seed)
+    worst = 0.0
+    for _ in range(states):
+        q, v, a = random_state(robot, rng)
+        tau = inverse_dynamics(pin_robot, data, q, v, a)
+        mj_data.qpos[:], mj_data.qvel[:], mj_data.qacc[:] = pin_to_mujoco(scene, q, v, a)
+        mujoco.mj_inverse(scene.model, mj_data)
+        tau_mj = mujoco_force_to_pin(scene, q, mj_data.qfrc_inverse)
+        worst = max(worst, float(np.linalg.norm(tau - tau_mj) / np.linalg.norm(tau)))
+    return worst

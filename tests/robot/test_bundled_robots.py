@@ -9,9 +9,7 @@ from __future__ import annotations
 import importlib.metadata
 import os
 
-import mujoco
 import numpy as np
-import pinocchio as pin
 import pytest
 import yaml
 
@@ -32,13 +30,10 @@ from exobench.robot.bundled_robots import (
     robot_description,
 )
 from exobench.robot.description import POSTURE_NAMES
-from exobench.robot.dynamics import inverse_dynamics
 from exobench.robot.model import RobotModel, load_robot_model
 from exobench.robot.posture import PostureConfig
 from exobench.robot.robot_config import RobotConfig, robot_choice, with_robot
-from exobench.sim.config import JointDynamics, JointDynamicsConfig, SimConfig
-from exobench.sim.scene import build_scene
-from tests.mujoco_state import mujoco_force_to_pin, pin_to_mujoco, random_state
+from tests.mujoco_state import largest_inverse_dynamics_gap, no_contact_scene
 
 REQUIRE_ROBOTS_ENV = "EXOBENCH_REQUIRE_ROBOTS"
 ROBOTS = tuple(BUNDLED_ROBOTS)
@@ -85,48 +80,15 @@ def test_each_robot_loads_with_its_groups_frames_and_soles(robot):
     assert robot.total_mass_kg > 20.0
 
 
-def _no_contact_scene(robot: RobotModel, armature: float):
-    config = SimConfig(
-        fixed_base=robot.fixed_base,
-        joints=JointDynamicsConfig(
-            default=JointDynamics(armature_kgm2=armature, damping_Nms_per_rad=0.0)
-        ),
-    )
-    scene = build_scene(robot, config)
-    scene.model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
-    scene.model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
-    return scene
-
-
 @pytest.mark.parametrize("fixed_base", [False, True], ids=["free_flyer", "fixed_base"])
 def test_rnea_equals_mj_inverse_on_random_states(robot, fixed_base):
     if fixed_base:
         robot = load_robot_model(robot.description, fixed_base=True)
     armature = 0.05
-    scene = _no_contact_scene(robot, armature)
-    model = pin.Model(robot.pinocchio)
-    model.armature[robot.base_dofs :] = armature
-    pin_robot = RobotModel(
-        robot.description,
-        model,
-        robot.fixed_base,
-        robot.meshes,
-        robot.soles,
-        robot.point_masses,
-        robot.joint_names,
-    )
-    data = pin_robot.create_data()
-    mj_data = mujoco.MjData(scene.model)
     if not fixed_base:
+        scene = no_contact_scene(robot, armature)
         assert scene.model.body_subtreemass[scene.root_body] == pytest.approx(robot.total_mass_kg)
-    rng = np.random.default_rng(11)
-    for _ in range(20):
-        q, v, a = random_state(robot, rng)
-        tau = inverse_dynamics(pin_robot, data, q, v, a)
-        mj_data.qpos[:], mj_data.qvel[:], mj_data.qacc[:] = pin_to_mujoco(scene, q, v, a)
-        mujoco.mj_inverse(scene.model, mj_data)
-        tau_mj = mujoco_force_to_pin(scene, q, mj_data.qfrc_inverse)
-        assert np.linalg.norm(tau - tau_mj) <= 1e-6 * np.linalg.norm(tau)
+    assert largest_inverse_dynamics_gap(robot, armature, seed=11) <= 1e-6
 
 
 @pytest.mark.parametrize("posture", POSTURE_NAMES)

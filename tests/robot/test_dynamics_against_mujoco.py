@@ -2,43 +2,27 @@
 
 import mujoco
 import numpy as np
-import pinocchio as pin
 import pytest
 
-from exobench.robot.dynamics import center_of_mass, inverse_dynamics
+from exobench.robot.dynamics import center_of_mass
 from exobench.robot.model import RobotModel, load_robot_model
-from exobench.sim.config import JointDynamics, JointDynamicsConfig, SimConfig
-from exobench.sim.scene import build_scene
-from tests.mujoco_state import mujoco_force_to_pin, pin_to_mujoco, random_state
+from tests.mujoco_state import (
+    largest_inverse_dynamics_gap,
+    no_contact_scene,
+    pin_to_mujoco,
+    random_state,
+    with_armature,
+)
 
 ARMATURE = 0.05
 
 
 def _no_contact_scene(robot: RobotModel):
-    config = SimConfig(
-        fixed_base=robot.fixed_base,
-        joints=JointDynamicsConfig(
-            default=JointDynamics(armature_kgm2=ARMATURE, damping_Nms_per_rad=0.0)
-        ),
-    )
-    scene = build_scene(robot, config)
-    scene.model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
-    scene.model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
-    return scene
+    return no_contact_scene(robot, ARMATURE)
 
 
 def _with_armature(robot: RobotModel) -> RobotModel:
-    model = pin.Model(robot.pinocchio)
-    model.armature[robot.base_dofs :] = ARMATURE
-    return RobotModel(
-        robot.description,
-        model,
-        robot.fixed_base,
-        robot.meshes,
-        robot.soles,
-        robot.point_masses,
-        robot.joint_names,
-    )
+    return with_armature(robot, ARMATURE)
 
 
 @pytest.mark.parametrize("loaded", [False, True], ids=["bare", "point_masses"])
@@ -47,18 +31,7 @@ def test_rnea_equals_mj_inverse(jvrc, jvrc_loaded, loaded, fixed_base):
     robot = jvrc_loaded if loaded else jvrc
     if fixed_base:
         robot = load_robot_model(fixed_base=True, point_masses=robot.point_masses)
-    scene = _no_contact_scene(robot)
-    pin_robot = _with_armature(robot)
-    data = pin_robot.create_data()
-    mj_data = mujoco.MjData(scene.model)
-    rng = np.random.default_rng(7)
-    for _ in range(20):
-        q, v, a = random_state(robot, rng)
-        tau = inverse_dynamics(pin_robot, data, q, v, a)
-        mj_data.qpos[:], mj_data.qvel[:], mj_data.qacc[:] = pin_to_mujoco(scene, q, v, a)
-        mujoco.mj_inverse(scene.model, mj_data)
-        tau_mj = mujoco_force_to_pin(scene, q, mj_data.qfrc_inverse)
-        assert np.linalg.norm(tau - tau_mj) <= 1e-6 * np.linalg.norm(tau)
+    assert largest_inverse_dynamics_gap(robot, ARMATURE, seed=7) <= 1e-6
 
 
 @pytest.mark.parametrize("loaded", [False, True], ids=["bare", "point_masses"])

@@ -43,3 +43,26 @@ def test_the_stoop_lift_on_g1_is_feasible_and_close_to_the_person(stoop_5kg_sess
     # The robot bends as the person does, at the hips (flexion negative) and the waist.
     assert np.degrees(bend[:, 0].max() - bend[0, 0]) > 5.0
     assert np.degrees(bend[0, 1] - bend[:, 1].min()) > 20.0
+
+
+@pytest.mark.slow
+def test_a_knee_that_stops_at_zero_still_lets_the_morphing_fit(stoop_5kg_session, tmp_path):
+    # Talos's knees stop at 0 rad, where the person's straighten: the identification holds a
+    # joint at its limit still in that frame (an active set) instead of clipping its step, and
+    # the legs are stretched to the person's (the feet were 5-7 cm off upright without it).
+    # The arm markers are left out: Talos's arms cannot swing forward (docs/robots.md).
+    _needs_provider("talos")
+    talos = load_robot_model(robot_description("talos"))
+    arms = [f"{s}{m}" for s in "RL" for m in ("UPA", "ELB", "FRM", "WRA", "WRB", "FIN")]
+    marker_map = tmp_path / "no_arms.yaml"
+    marker_map.write_text(f"ignore: [{', '.join(arms)}]\n")
+    recording = session_recording(stoop_5kg_session, "stoop_5kg_device")
+    config = RetargetConfig(frame_step=5, marker_map=marker_map)
+    result = retarget_markers(recording.markers, talos, config)
+    identification = result.identification
+    assert identification.marker_rms_m <= 0.01
+    names = list(result.marker_names)
+    feet = [names.index(n) for n in ("RTOE", "LTOE", "RHEE", "LHEE")]
+    assert np.nanmax(identification.fit.residuals_m[:, feet]) <= 0.025
+    knee = talos.joint_index("leg_right_4_joint")
+    assert np.min(identification.fit.q[:, 7 + knee]) == pytest.approx(0.0, abs=1e-9)

@@ -179,12 +179,29 @@ class _Problem:
         rest_weight = np.zeros(nv)
         rest_weight[6:] = self.weights.rest_posture_m2_per_rad2
         regularizer = np.diag(rest_weight) + 1e-9 * np.eye(nv)
+        lower, upper = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
         chunks = []
         for first in range(0, q.shape[0], _FRAMES_PER_CHUNK):
             frames = slice(first, min(first + _FRAMES_PER_CHUNK, q.shape[0]))
             chunk = self._frame_blocks(morphed, q[frames], markers[frames], regularizer)
             h_tt, g_t, h_tm, h_mm_part, g_m_part = chunk
             g_t[:, 6:] += rest_weight[6:] * (self.rest - q[frames, 7:])
+            # A joint at its limit and pushed outwards holds still in that frame (an active
+            # set, as in `fit_frame`): a step through the limit would be clipped after the fact,
+            # and the morphing solved with it, a person's straight knee on a robot whose knee
+            # stops at 0, would not lower the objective.
+            joints = q[frames, 7:]
+            held_t, held_j = np.nonzero(
+                ((joints <= lower + 1e-9) & (g_t[:, 6:] < 0.0))
+                | ((joints >= upper - 1e-9) & (g_t[:, 6:] > 0.0))
+            )
+            if held_t.size:
+                dof = 6 + held_j
+                h_tt[held_t, dof, :] = 0.0
+                h_tt[held_t, :, dof] = 0.0
+                h_tt[held_t, dof, dof] = 1.0
+                g_t[held_t, dof] = 0.0
+                h_tm[held_t, dof, :] = 0.0
             h_mm += h_mm_part
             g_m += g_m_part
             # Eliminate the frames: H_mm −= Σ H_tmᵀ H_tt⁻¹ H_tm (and g_m alike), with

@@ -53,11 +53,18 @@ def start_ray(address: str | None, workers: int | None) -> ModuleType:
     }
     try:
         if address is None:
-            ray.init(num_cpus=workers or os.cpu_count() or 1, **options)
+            # "local": a new instance of our own, even where `ray start` left a cluster running
+            # on this machine (Ray joins that one otherwise, and then refuses num_cpus).
+            ray.init(address="local", num_cpus=workers or os.cpu_count() or 1, **options)
         else:
             ray.init(address=address, **options)
     except (ConnectionError, RuntimeError, ValueError) as error:
         first = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
+        if address is None:
+            raise ClusterError(
+                f"cannot start a local Ray instance: {first}",
+                hint="check that Ray runs on this machine (`ray start --head`), or give --address",
+            ) from None
         raise ClusterError(
             f"cannot reach the Ray cluster at {address}: {first}",
             hint="check --address (or RAY_ADDRESS) and that `ray start --head` runs there",

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import concurrent.futures
-import multiprocessing
 import os
 import sys
 import time
@@ -18,7 +17,7 @@ from exobench.evaluation.config import EvaluationConfig
 from exobench.evaluation.evaluation_summary import ConditionResult, EvaluationSummary
 from exobench.evaluation.indices import MOMENT_ARM_M, lumbar_indices
 from exobench.evaluation.metrics import ConditionTables, condition_metrics
-from exobench.evaluation.process_pool import stop_workers
+from exobench.evaluation.process_pool import spawn_pool, stop_workers
 from exobench.evaluation.protocol import run_condition
 from exobench.evaluation.report import build_report
 from exobench.io.run_directory import run_directory, write_json, write_resolved_config
@@ -125,8 +124,7 @@ def run_conditions(
             flush=True,
         )
     done: dict[str, ConditionFacts] = {}
-    context = multiprocessing.get_context("spawn")
-    pool = concurrent.futures.ProcessPoolExecutor(count, mp_context=context)
+    pool = spawn_pool(count)
     try:
         futures = {
             pool.submit(run_condition, config, c, folder / "conditions" / c.name, False): c.name

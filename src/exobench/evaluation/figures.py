@@ -97,8 +97,18 @@ def all_joints(path: Path, robot: RobotModel, tables: ConditionTables, title: st
     for ax in axes.ravel()[len(joints) :]:
         ax.axis("off")
     axes.ravel()[0].legend(fontsize=7)
-    fig.suptitle(f"{title}: all joint torques [N·m]")
-    fig.tight_layout()
+    # Fixed margins [in]: tight_layout measured every tick label of the 44 panels, half of the
+    # figure's 4 s and most of the report's time.
+    height = 2.3 * rows
+    fig.suptitle(f"{title}: all joint torques [N·m]", y=1.0 - 0.15 / height, va="top")
+    fig.subplots_adjust(
+        left=0.035,
+        right=0.995,
+        bottom=0.3 / height,
+        top=1.0 - 0.75 / height,
+        wspace=0.3,
+        hspace=0.42,
+    )
     fig.savefig(path, dpi=80)
     plt.close(fig)
 

@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import concurrent.futures
 import math
-import multiprocessing
 import os
 import time
 from collections.abc import Callable
@@ -25,7 +24,7 @@ from typing import Any
 from pydantic import Field, model_validator
 
 from exobench.evaluation.config import EvaluationConfig
-from exobench.evaluation.process_pool import stop_workers
+from exobench.evaluation.process_pool import spawn_pool, stop_workers
 from exobench.io.config_file import MAX_SEED, StrictConfig, require_unique
 from exobench.robot.inertial_error import InertialErrorConfig
 from exobench.sim.config import NoiseConfig, TorqueSensingConfig
@@ -247,8 +246,7 @@ def run_validation(
             done(name, _run_one(evaluation, folder / "runs" / name))
     else:
         # Spawned workers: MuJoCo and the BLAS threads of this process are not forked.
-        context = multiprocessing.get_context("spawn")
-        with concurrent.futures.ProcessPoolExecutor(count, mp_context=context) as pool:
+        with spawn_pool(count) as pool:
             futures = {
                 pool.submit(_run_one, evaluation, folder / "runs" / name): name
                 for name, (_, _, evaluation) in jobs.items()

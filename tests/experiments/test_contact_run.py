@@ -213,7 +213,8 @@ def test_a_contact_free_stance_under_friction_and_noise_is_never_detected():
     from exobench.robot.standing_posture import solve_standing_posture
 
     config = load_config(ContactScenarioConfig, Path("examples/contact_left_elbow_hrp4.yaml"))
-    robot, thresholds = contact_thresholds(config)
+    robot, thresholds, detector = contact_thresholds(config)
+    assert detector == config.estimator.detector  # JVRC-1 settles below its thresholds
     # Another noise draw than the thresholds' own, and longer.
     sim = config.sim.model_copy(update={"noise": config.sim.noise.model_copy(update={"seed": 7})})
     scenario = Scenario.assemble(

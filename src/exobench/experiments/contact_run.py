@@ -32,6 +32,7 @@ from exobench.devices.contact_probe import (
     held_profile,
 )
 from exobench.errors import InvalidParameterError, format_choices
+from exobench.estimation.contact.contact_detector import ContactDetectorConfig
 from exobench.estimation.contact.contact_estimator import (
     ContactEstimate,
     ContactEstimator,
@@ -446,12 +447,34 @@ def check_probe_point(robot: RobotModel, probe: ContactProbeConfig, meshes: Link
         )
 
 
+def calibrated_detector(
+    detector: ContactDetectorConfig, floor_N: float, margin: float
+) -> ContactDetectorConfig:
+    """The detector's thresholds raised above the contact-free run's base force, if it needs.
+
+    A heavier robot settles longer: Talos's contact-free base force is 3.3 N 0.1–0.5 s after
+    the start (JVRC-1's 0.24 N), above a sweep's 3 N on JVRC-1's scale, and every push of a
+    sweep began with a second of false detection. ``on_N`` becomes at least ``margin`` times the
+    floor, ``off_N`` keeps its share of ``on_N``; a detector already above is left as it is.
+
+    Args:
+        detector: The configured thresholds.
+        floor_N: The largest base force of the contact-free run after the observer's start [N].
+        margin: The factor on it (the joints' ``threshold_margin``) [-].
+    """
+    on = margin * floor_N
+    if on <= detector.on_N:
+        return detector
+    return detector.model_copy(update={"on_N": on, "off_N": on * detector.off_N / detector.on_N})
+
+
 def contact_thresholds(
     config: ContactScenarioConfig, show_progress: bool = False, check_probes: bool = True
-) -> tuple[RobotModel, FloatArray]:
-    """The robot as the estimator knows it, and the link search's thresholds for it.
+) -> tuple[RobotModel, FloatArray, ContactDetectorConfig]:
+    """The robot as the estimator knows it, the link search's thresholds, the detector's.
 
-    From the contact-free run (and the calibration sweep's friction when asked for).
+    From the contact-free run (and the calibration sweep's friction when asked for): each
+    joint's threshold (`calibrate_joint_thresholds`) and the detector's (`calibrated_detector`).
 
     Args:
         config: The scenario.
@@ -482,17 +505,23 @@ def contact_thresholds(
         "contact-free run",
         False,
     )
-    residuals = np.array(calibration.residuals)[:, robot.base_dofs :]
+    all_rows = np.array(calibration.residuals)
+    residuals = all_rows[:, robot.base_dofs :]
     times = np.array([e.time_s for e in calibration.estimates])
     friction = identified_friction(config, robot) if config.friction_from_calibration else None
     # The observer's first 0.1 s is its own start, not the robot's noise.
+    settled = times > 0.1
     thresholds = calibrate_joint_thresholds(
-        residuals[times > 0.1],
+        residuals[settled],
         config.estimator.threshold_margin,
         config.estimator.threshold_floor_Nm,
         friction,
     )
-    return robot, thresholds
+    floor = float(np.linalg.norm(all_rows[settled, :3], axis=1).max()) if settled.any() else 0.0
+    detector = calibrated_detector(
+        config.estimator.detector, floor, config.estimator.threshold_margin
+    )
+    return robot, thresholds, detector
 
 
 def probed_run(
@@ -501,8 +530,15 @@ def probed_run(
     thresholds: FloatArray,
     meshes: LinkMeshes,
     show_progress: bool = False,
+    detector: ContactDetectorConfig | None = None,
 ) -> tuple[Any, ContactMonitor]:
-    """The robot standing with ``config.probe`` on it, the estimator on every reading."""
+    """The robot standing with ``config.probe`` on it, the estimator on every reading.
+
+    ``detector`` replaces the configured detector's thresholds (`contact_thresholds`'s).
+    """
+    if detector is not None:
+        estimator = config.estimator.model_copy(update={"detector": detector})
+        config = config.model_copy(update={"estimator": estimator})
     return _monitored_run(
         config,
         robot,
@@ -610,8 +646,9 @@ def contact_scenario_run(
     config: ContactScenarioConfig, show_progress: bool = False
 ) -> tuple[RobotModel, FloatArray, Any, ContactMonitor]:
     """The contact-free run, the thresholds from it, and the probed run with its monitor."""
-    robot, thresholds = contact_thresholds(config, show_progress)
-    run, monitor = probed_run(config, robot, thresholds, LinkMeshes(robot), show_progress)
+    robot, thresholds, detector = contact_thresholds(config, show_progress)
+    meshes = LinkMeshes(robot)
+    run, monitor = probed_run(config, robot, thresholds, meshes, show_progress, detector)
     return robot, thresholds, run, monitor
 
 

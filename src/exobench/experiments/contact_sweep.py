@@ -166,14 +166,16 @@ def run_contact_sweep(
     duration = max(config.scenario.duration_s, longest)
     scenario = config.scenario.model_copy(update={"estimator": estimator, "duration_s": duration})
     with run_directory(out, overwrite) as folder:
-        robot, thresholds = contact_thresholds(scenario, show_progress, check_probes=False)
+        robot, thresholds, detector = contact_thresholds(
+            scenario, show_progress, check_probes=False
+        )
         meshes = LinkMeshes(robot)
         cases = random_pushes(robot, meshes, config)
         rows: list[dict[str, Any]] = []
         with progress_bar("cases", len(cases), show_progress) as advance:
             for probes in cases:
                 case = scenario.model_copy(update={"probes": probes})
-                run, monitor = probed_run(case, robot, thresholds, meshes)
+                run, monitor = probed_run(case, robot, thresholds, meshes, detector=detector)
                 figures, _ = probed_figures(case, robot, run, monitor)
                 fell = run.fall().fell
                 rows.extend(

@@ -66,3 +66,24 @@ def test_a_knee_that_stops_at_zero_still_lets_the_morphing_fit(stoop_5kg_session
     assert np.nanmax(identification.fit.residuals_m[:, feet]) <= 0.025
     knee = talos.joint_index("leg_right_4_joint")
     assert np.min(identification.fit.q[:, 7 + knee]) == pytest.approx(0.0, abs=1e-9)
+
+
+@pytest.mark.slow
+def test_the_stoop_lift_on_talos_is_feasible_with_every_marker(stoop_5kg_session):
+    # Talos's shoulders turn about the vertical: the first full Gauss-Newton steps overshoot,
+    # and the identification stopped at the first that raised the objective (2.3 cm RMS); a
+    # step is now halved until it lowers it. Its torso stops at 45 degrees, so its hands reach
+    # down past its shins: the barrier watches the pairs the solved motion brings near.
+    _needs_provider("talos")
+    talos = load_robot_model(robot_description("talos"))
+    recording = session_recording(stoop_5kg_session, "stoop_5kg_device")
+    load = robot_load_kg(recording.load_kg, recording.person_mass_kg, talos.total_mass_kg)
+    robot = with_load_and_device(talos, load, WornDeviceMass())
+    result = retarget_markers(recording.markers, robot, RetargetConfig(frame_step=2))
+    history = result.identification.rms_history_m
+    # The objective falls at every step; the marker RMS, traded against the priors, nearly so.
+    assert len(history) > 6 and history[-1] < 0.6 * history[1]
+    assert result.identification.marker_rms_m <= 0.015
+    assert result.verdict == "ok", result.verdict
+    assert result.quality.foot_slip_max_m <= 0.002
+    assert result.quality.self_collision_min_m >= 0.0

@@ -35,6 +35,7 @@ from exobench.retarget.self_collision_barrier import (
     DistanceConfiguration,
     WholeArraySelfCollisionBarrier,
 )
+from exobench.retarget.sole_closure import replant_soles
 from exobench.retarget.static_torque_limit import StaticTorqueLimit
 from exobench.retarget.support_polygon import SupportPolygon
 from exobench.robot.dynamics import frame_placement
@@ -69,11 +70,20 @@ class FeasibilityConfig(StrictConfig):
     smoothing_cutoff_hz: float = Field(default=6.0, gt=0.0)
     output_cutoff_hz: float = Field(default=2.0, gt=0.0)
     effort_ratio: float = Field(default=0.85, gt=0.0, le=1.0)
-    iterations: int = Field(default=3, ge=1, le=20)
-    foot_cost: float = Field(default=100.0, gt=0.0)
+    iterations: int = Field(default=4, ge=1, le=20)
+    foot_cost: float = Field(default=10000.0, gt=0.0)
     self_collision_min_m: float = Field(default=0.01, ge=0.0, le=0.1)
     self_collision_pairs: int = Field(default=8, ge=1, le=64)
     self_collision_watch_m: float = Field(default=0.15, gt=0.0)
+
+
+_WATCH_PASSES = 3
+"""How often the motion is solved at most, each pass watching the pairs the last brought near."""
+
+
+def _pair_set(geometry: pin.GeometryModel) -> set[tuple[int, int]]:
+    """A geometry model's collision pairs, as pairs of geometry indices."""
+    return {(pair.first, pair.second) for pair in geometry.collisionPairs}
 
 
 def smooth_joint_angles(q: FloatArray, rate_hz: float, cutoff_hz: float) -> FloatArray:
@@ -85,6 +95,26 @@ def smooth_joint_angles(q: FloatArray, rate_hz: float, cutoff_hz: float) -> Floa
     out[:, 7:] = filtfilt(
         b, a, q[:, 7:], axis=0, padlen=min(3 * max(len(a), len(b)), q.shape[0] - 1)
     )
+    return out
+
+
+def rate_limit_joint_angles(
+    q: FloatArray, rate_hz: float, velocity_limit: FloatArray
+) -> FloatArray:
+    """The joint angles followed frame by frame no faster than their velocity limits.
+
+    Each frame moves from the last output towards its own angles by at most ``v_max / rate``;
+    a motion within the limits comes back unchanged (the base is left as is).
+
+    Args:
+        q: (frames x nq) configurations.
+        rate_hz: Frame rate [Hz].
+        velocity_limit: (nq - 7) the joints' velocity limits [rad/s].
+    """
+    out = q.copy()
+    most = np.asarray(velocity_limit, dtype=float) / rate_hz
+    for t in range(1, q.shape[0]):
+        out[t, 7:] = out[t - 1, 7:] + np.clip(q[t, 7:] - out[t - 1, 7:], -most, most)
     return out
 
 
@@ -167,85 +197,122 @@ def make_feasible(
     # distances and their Jacobians of all 537 pairs at every QP were most of the time.
     samples = np.vstack([start[None], wanted[::5], wanted[-1:]])
     watched = collisions.pairs_near(samples, config.self_collision_watch_m)
-    n_watched = max(min(config.self_collision_pairs, len(watched.collisionPairs)), 1)
-    configuration = DistanceConfiguration(
-        model,
-        robot.create_data(),
-        start,
-        collision_model=watched,
-        collision_data=watched.createData(),
-    )
-    # A gain of γ [1/s] lets a pair approach its minimum distance no faster than e^{−γt}, and
-    # pushes a pair that starts too close apart at that rate: 50 /s recovers a third of the
-    # way per 6.7 ms step (the person's arms may rest where the robot's hulls overlap).
-    barrier = WholeArraySelfCollisionBarrier(
-        n_collision_pairs=n_watched,
-        gain=50.0,
-        d_min=config.self_collision_min_m,
-    )
-    guards = [barrier] if len(watched.collisionPairs) else []
-    feet = []
-    for side, target in soles.items():
-        task = FrameTask(
-            f"{side}_sole", position_cost=config.foot_cost, orientation_cost=config.foot_cost
+
+    def solve_frames(watched: pin.GeometryModel) -> FloatArray:
+        """The QPs frame by frame, the barrier watching ``watched``'s pairs."""
+        n_watched = max(min(config.self_collision_pairs, len(watched.collisionPairs)), 1)
+        configuration = DistanceConfiguration(
+            model,
+            robot.create_data(),
+            start,
+            collision_model=watched,
+            collision_data=watched.createData(),
         )
-        task.set_target(target)
-        feet.append(task)
-    posture = JointPostureTask(cost=1.0)
-    position_limit = ConfigurationLimit(model)
-    velocity_limit = VelocityLimit(model)
-    balance = CenterOfMassSupportLimit(polygon, config.com_margin_m)
-    torque = StaticTorqueLimit(robot, config.effort_ratio)
-
-    def step_velocity(dt: float, limits: list[Limit]) -> FloatArray:
-        # Where the constraints cannot all hold in one step (the CoM too far out for the
-        # joints' speed, a barrier against a limit), the softest ones yield in turn: first the
-        # barrier, then the torque bound, then the balance inequality. The quality check then
-        # reports what failed. The joints' own limits always hold (as the QP's bounds).
-        joints = [lim for lim in limits if lim is position_limit or lim is velocity_limit]
-        rows = [lim for lim in limits if lim not in joints]
-        hard = [lim for lim in rows if lim is not torque]
-        attempts: list[tuple[list[Limit], list[Any]]] = [
-            (rows, guards),
-            (rows, []),
-            (hard, []),
-            ([lim for lim in hard if lim is not balance], []),
-        ]
-        for chosen, barriers in attempts:
-            try:
-                return solve_ik_boxed(configuration, [*feet, posture], dt, joints, chosen, barriers)
-            except NoSolutionFound:
-                continue
-        raise RetargetError(
-            "the robot's limits leave no motion that keeps its soles planted",
-            hint="check the recording's frame rate and units",
+        # A gain of γ [1/s] lets a pair approach its minimum distance no faster than e^{−γt}, and
+        # pushes a pair that starts too close apart at that rate: 50 /s recovers a third of the
+        # way per 6.7 ms step (the person's arms may rest where the robot's hulls overlap).
+        barrier = WholeArraySelfCollisionBarrier(
+            n_collision_pairs=n_watched,
+            gain=50.0,
+            d_min=config.self_collision_min_m,
         )
+        guards = [barrier] if len(watched.collisionPairs) else []
+        feet = []
+        for side, target in soles.items():
+            task = FrameTask(
+                f"{side}_sole", position_cost=config.foot_cost, orientation_cost=config.foot_cost
+            )
+            task.set_target(target)
+            feet.append(task)
+        posture = JointPostureTask(cost=1.0)
+        position_limit = ConfigurationLimit(model)
+        velocity_limit = VelocityLimit(model)
+        balance = CenterOfMassSupportLimit(polygon, config.com_margin_m)
+        torque = StaticTorqueLimit(robot, config.effort_ratio)
 
-    def solve(target: FloatArray, dt: float, iterations: int, limits: list[Limit]) -> None:
-        posture.set_target(target)
-        for _ in range(iterations):
-            velocity = step_velocity(dt, limits)
-            q = pin.integrate(model, configuration.q, velocity * dt)
-            # The QP keeps each step inside the limits up to round-off; do not let it pile up.
-            q[7:] = np.clip(q[7:], model.lowerPositionLimit[7:], model.upperPositionLimit[7:])
-            configuration.update(q)
+        def step_velocity(dt: float, limits: list[Limit]) -> FloatArray:
+            # Where the constraints cannot all hold in one step (the CoM too far out for the
+            # joints' speed, a barrier against a limit), the softest ones yield in turn: first the
+            # barrier, then the torque bound, then the balance inequality. The quality check then
+            # reports what failed. The joints' own limits always hold (as the QP's bounds).
+            joints = [lim for lim in limits if lim is position_limit or lim is velocity_limit]
+            rows = [lim for lim in limits if lim not in joints]
+            hard = [lim for lim in rows if lim is not torque]
+            attempts: list[tuple[list[Limit], list[Any]]] = [
+                (rows, guards),
+                (rows, []),
+                (hard, []),
+                ([lim for lim in hard if lim is not balance], []),
+            ]
+            for chosen, barriers in attempts:
+                try:
+                    return solve_ik_boxed(
+                        configuration, [*feet, posture], dt, joints, chosen, barriers
+                    )
+                except NoSolutionFound:
+                    continue
+            raise RetargetError(
+                "the robot's limits leave no motion that keeps its soles planted",
+                hint="check the recording's frame rate and units",
+            )
 
-    # Settle the first frame onto the floor (no velocity limit: this is the start, not a move).
-    solve(wanted[0], 0.01, 100, [position_limit, balance, torque])
-    solved = np.zeros_like(wanted)
-    step = 1.0 / rate_hz / config.iterations
-    for t in range(wanted.shape[0]):
-        solve(wanted[t], step, config.iterations, [position_limit, velocity_limit, balance, torque])
-        solved[t] = configuration.q
-    # The QPs' chatter out (zero phase), the joints back in their limits, and the base where
-    # the right sole stays planted.
-    smoothed = smooth_joint_angles(solved, rate_hz, config.output_cutoff_hz)
+        def solve(target: FloatArray, dt: float, iterations: int, limits: list[Limit]) -> None:
+            posture.set_target(target)
+            for _ in range(iterations):
+                velocity = step_velocity(dt, limits)
+                q = pin.integrate(model, configuration.q, velocity * dt)
+                # The QP keeps each step inside the limits up to round-off; do not let it pile up.
+                q[7:] = np.clip(q[7:], model.lowerPositionLimit[7:], model.upperPositionLimit[7:])
+                configuration.update(q)
+
+        # Settle the first frame onto the floor (no velocity limit: this is the start, not a move).
+        solve(wanted[0], 0.01, 100, [position_limit, balance, torque])
+        solved = np.zeros_like(wanted)
+        step = 1.0 / rate_hz / config.iterations
+        for t in range(wanted.shape[0]):
+            solve(
+                wanted[t],
+                step,
+                config.iterations,
+                [position_limit, velocity_limit, balance, torque],
+            )
+            solved[t] = configuration.q
+        return solved
+
+    # The pairs that come near along the identified motion are watched; where the solved
+    # motion, which may bend differently (Talos's torso stops at 0.785 rad, its hands then
+    # reach down past its shins), brings an unwatched pair closer than the barrier keeps
+    # watched ones, it is solved again watching every pair it brought near.
+    solved = solve_frames(watched)
+    for _ in range(_WATCH_PASSES - 1):
+        touching = collisions.pairs_near(solved, config.self_collision_min_m)
+        if _pair_set(touching) <= _pair_set(watched):
+            break
+        samples = np.vstack([samples, solved[::5], solved[-1:]])
+        watched = collisions.pairs_near(samples, config.self_collision_watch_m)
+        solved = solve_frames(watched)
+    # The QPs' chatter out (zero phase), the joints back in their limits, the base where the
+    # anchor sole stays planted and the other leg closed onto its sole again. Where the QPs ran
+    # a joint at its velocity limit (a twist that the markers hardly see, swinging), the
+    # smoothing's overshoot takes it past the limit by a few per cent: the smoothed angles are
+    # followed at the limits instead.
+    smoothed = rate_limit_joint_angles(
+        smooth_joint_angles(solved, rate_hz, config.output_cutoff_hz),
+        rate_hz,
+        model.velocityLimit[6:],
+    )
     lower, upper = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
     scratch = robot.create_data()
     final = np.array(
         [
-            configuration_with_foot_fixed(
-                robot, np.clip(q[7:], lower, upper), f"{anchor}_sole", soles[anchor], scratch
+            replant_soles(
+                robot,
+                configuration_with_foot_fixed(
+                    robot, np.clip(q[7:], lower, upper), f"{anchor}_sole", soles[anchor], scratch
+                ),
+                soles,
+                anchor,
+                scratch,
             )
             for q in smoothed
         ]

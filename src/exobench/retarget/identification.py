@@ -39,6 +39,9 @@ from exobench.retarget.segments import MorphSegment
 
 FloatArray = NDArray[np.float64]
 
+MAX_HALVINGS = 4
+"""How often a step that raises the objective is halved before the fit counts as converged."""
+
 # Frames whose blocks are formed at once (about 30 MB of arrays for 40 markers).
 _FRAMES_PER_CHUNK = 128
 
@@ -166,7 +169,31 @@ class _Problem:
         return cost, residuals
 
     def gauss_newton_step(self, q: FloatArray, values: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """One Gauss–Newton step on all frames and the morphing (frames eliminated first).
+        """One full Gauss–Newton step on all frames and the morphing (frames eliminated first)."""
+        steps, step_m = self.gauss_newton_direction(q, values)
+        return self.moved(q, values, steps, step_m, 1.0)
+
+    def moved(
+        self,
+        q: FloatArray,
+        values: FloatArray,
+        steps: FloatArray,
+        step_m: FloatArray,
+        fraction: float,
+    ) -> tuple[FloatArray, FloatArray]:
+        """The motion and the unknowns moved by ``fraction`` of a step, joints kept in limits."""
+        model = self.model
+        new_q = np.array(
+            [pin.integrate(model, q_t, fraction * step) for q_t, step in zip(q, steps, strict=True)]
+        )
+        lower, upper = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
+        new_q[:, 7:] = np.clip(new_q[:, 7:], lower, upper)
+        return new_q, values + fraction * step_m
+
+    def gauss_newton_direction(
+        self, q: FloatArray, values: FloatArray
+    ) -> tuple[FloatArray, FloatArray]:
+        """The Gauss–Newton step: each frame's (frames x nv) and the morphing's.
 
         The frames' blocks are formed, factored and eliminated as stacked arrays, a chunk of
         frames at a time (a Python loop per frame over a dozen small products was most of the
@@ -231,12 +258,7 @@ class _Problem:
                 for factor, reduced in chunks
             ]
         )
-        new_q = np.array(
-            [pin.integrate(model, q_t, step) for q_t, step in zip(q, steps, strict=True)]
-        )
-        lower, upper = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
-        new_q[:, 7:] = np.clip(new_q[:, 7:], lower, upper)
-        return new_q, values + step_m
+        return steps, step_m
 
     def _frame_blocks(
         self,
@@ -346,11 +368,18 @@ def identify_morphing(
     history = [float(np.sqrt(np.nanmean(residuals**2)))]
     cost = problem.objective(q, values)[0]
     for index in range(steps):
-        trial_q, trial_values = problem.gauss_newton_step(q, values)
-        trial_cost, trial_residuals = problem.objective(trial_q, trial_values)
-        # A step that does not lower the objective (the limits cut it, or it left the region
-        # where the linearization holds) is not taken: the fit has converged.
-        if trial_cost >= cost:
+        frame_steps, step_m = problem.gauss_newton_direction(q, values)
+        # A step that does not lower the objective (it left the region where the
+        # linearization holds, or the limits cut it) is halved until it does: a robot far from
+        # the person's proportions (Talos's shoulders) overshoots with its first full steps,
+        # and stopping there left its fit at 2.3 cm where it converges to 1.1 cm. After
+        # `MAX_HALVINGS` halvings the fit has converged.
+        for halving in range(MAX_HALVINGS + 1):
+            trial_q, trial_values = problem.moved(q, values, frame_steps, step_m, 0.5**halving)
+            trial_cost, trial_residuals = problem.objective(trial_q, trial_values)
+            if trial_cost < cost:
+                break
+        else:
             break
         improvement = cost - trial_cost
         q, values, cost, residuals = trial_q, trial_values, trial_cost, trial_residuals

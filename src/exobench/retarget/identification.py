@@ -244,9 +244,9 @@ class _Problem:
             h_mm -= flat[:, :n_m].T @ flat[:, :n_m]
             g_m -= flat[:, :n_m].T @ flat[:, n_m]
             chunks.append((factor, reduced))
-        step_m = np.linalg.solve(h_mm, g_m)
+        step_m: FloatArray = np.asarray(np.linalg.solve(h_mm, g_m), dtype=float)
         # Each frame's step: H_tt⁻¹ (g_t − H_tm Δm) = L⁻ᵀ (L⁻¹ g_t − L⁻¹ H_tm Δm).
-        steps = np.concatenate(
+        steps: FloatArray = np.concatenate(
             [
                 solve_triangular(
                     factor,

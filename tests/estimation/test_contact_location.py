@@ -150,3 +150,86 @@ def test_thresholds_come_from_each_joints_own_residual():
         calibrate_joint_thresholds(np.zeros((0, 3)))
     with pytest.raises(InvalidParameterError):
         calibrate_joint_thresholds(np.array([[np.nan, 0.0, 0.0]]))
+
+
+def test_the_lines_of_several_links_are_each_links_own(jvrc):
+    """Analytic: one kinematics pass for all candidates gives each link's own least squares."""
+    from exobench.estimation.contact.line_of_action import compute_lines_of_action
+
+    model, data = jvrc.pinocchio, jvrc.create_data()
+    rng = np.random.default_rng(1)
+    q = solve_standing_posture(jvrc).q.copy()
+    q[7:] += rng.normal(0.0, 0.1, model.nq - 7)
+    frame = jvrc.frame_id("R_ELBOW_P_S")
+    pin.framesForwardKinematics(model, data, q)
+    point = data.oMf[frame].act(np.array([0.02, -0.03, -0.12]))
+    force = np.array([-4.0, 9.0, 3.0])
+    jacobian = pin.computeFrameJacobian(
+        model, data, q, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    )
+    moment = np.cross(point - data.oMf[frame].translation, force)
+    residual = jacobian.T @ np.concatenate([force, moment]) + rng.normal(0.0, 0.05, model.nv)
+    links = ["R_ELBOW_P_S", "R_SHOULDER_Y_S", "R_WRIST_Y_S", "WAIST_R_S"]
+    lines = compute_lines_of_action(jvrc, data, q, residual, force, links)
+    for link, line in zip(links, lines, strict=True):
+        j = pin.computeFrameJacobian(
+            model, data, q, jvrc.frame_id(link), pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        )
+        left = residual - j[:3].T @ force
+        n = np.linalg.lstsq(j[3:].T, left, rcond=None)[0]
+        np.testing.assert_allclose(line.moment_Nm, n, atol=1e-9)
+        assert line.unexplained == pytest.approx(np.linalg.norm(left - j[3:].T @ n), abs=1e-9)
+    # The touched link explains the residual best; a link beyond it must also explain its
+    # joints' zero torques, one above it cannot give the elbow's.
+    assert min(lines, key=lambda line: line.unexplained).link == "R_ELBOW_P_S"
+
+
+@pytest.mark.parametrize(
+    ("link", "force_N", "point", "direction"),
+    [
+        # Two pushes of the seeded sweep (`exobench contact-sweep`, cases 39 and 35) that the
+        # depth-first search alone placed on the link above: 8 N on the wrist yaw's small link
+        # (placed on the elbow yaw's) and 13 N on the hip roll's (on the pelvis, 7 cm off).
+        ("L_WRIST_Y_S", 8.27, (-0.0103, -0.0068, -0.0153), (0.7926, 0.5976, -0.1212)),
+        ("L_HIP_R_S", 13.0, (-0.0273, -0.0567, -0.0028), (0.3187, 0.9477, 0.0196)),
+    ],
+)
+def test_a_push_on_a_link_whose_joint_it_hardly_loads_is_placed_on_that_link(
+    jvrc, meshes, link, force_N, point, direction
+):
+    """The push loads its own link's joint too little: the search names a link above, whose
+    surface the line also crosses. The estimator also tries the links below, the one a single
+    force explains best first, and takes the first whose own surface the line crosses."""
+    from exobench.estimation.contact.contact_estimator import (
+        ContactEstimator,
+        ContactEstimatorConfig,
+    )
+
+    probe = pull(
+        "probe",
+        link,
+        force_N,
+        0.8,
+        1.8,
+        point_in_link_m=point,
+        direction=direction,
+        direction_in="link",
+    )
+    run = run_contact_scenario((probe,), 2.2)
+    rows, thresholds, offset = _estimate(run)
+    search = ContactLinkSearch(jvrc, thresholds)
+    estimator = ContactEstimator(jvrc, thresholds, ContactEstimatorConfig(kind="push"), meshes)
+    estimator.reset(run.readings[0])
+    searched, placed, errors = [], [], []
+    for reading, (time_s, _, residual, _) in zip(run.readings[1:], rows, strict=True):
+        found = estimator.step(reading)
+        if 1.0 < time_s < 1.8:
+            searched.append(search.find(residual[6:]) or (search.root_link,))
+            placed.append(found.point.link if found.point else None)
+            truth = run.truth_at(time_s, ["probe_px_m", "probe_py_m", "probe_pz_m"]) - offset
+            if found.point is not None:
+                errors.append(np.linalg.norm(found.point.point_m - truth))
+    # The depth-first search alone names another link most of the time.
+    assert sum(link not in links for links in searched) > 0.5 * len(searched)
+    assert placed.count(link) >= 0.95 * len(placed), placed[:10]
+    assert np.median(errors) < 0.01

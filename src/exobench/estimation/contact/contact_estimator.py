@@ -2,8 +2,9 @@
 
 Per reading: the base state (`BaseStateEstimator`), the generalized-momentum observer's residual
 (`GeneralizedMomentumObserver`), detection on the base force (`ContactDetector`); while a contact
-is on, the touched link (`ContactLinkSearch`), the line of action (`compute_line_of_action`) and
-the contact point on the mesh (`locate_contact_point`). With ``max_contacts`` above one, the
+is on, the touched link (`ContactLinkSearch`, and the links below those it finds), the line of
+action (`compute_lines_of_action`) and the contact point on the mesh (`locate_contact_point`).
+With ``max_contacts`` above one, the
 `MultiContactTracker` takes the place of the last three: several contacts at once, each on a
 link's surface, their forces apart (the base force is only their sum).
 """
@@ -25,7 +26,7 @@ from exobench.estimation.contact.contact_point import (
     LinkMeshes,
     locate_contact_point,
 )
-from exobench.estimation.contact.line_of_action import LineOfAction, compute_line_of_action
+from exobench.estimation.contact.line_of_action import LineOfAction, compute_lines_of_action
 from exobench.estimation.contact.momentum_observer import GeneralizedMomentumObserver
 from exobench.estimation.contact.multi_contact import (
     LocatedContact,
@@ -187,14 +188,32 @@ class ContactEstimator:
             return ContactEstimate(sensors.time_s, True, force, links, None, None, state.q)
         # One contact, several links over their thresholds (a strong push sways the robot and
         # loads its legs): the link a single force on it explains the residual best.
-        line = min(
-            (
-                compute_line_of_action(self.robot, self.data, state.q, located, located_force, k)
-                for k in links
+        # The links a single force explains best first: those the search found, and the links
+        # one joint below them (a yaw link along its limb, whose joint the force's lever hardly
+        # loads, leaves its parent exceeding instead). The first whose line crosses its own
+        # surface is taken; failing that, the best line's point on its subtree.
+        candidates = [*links, *(c for k in links for c in self.search.child_links(k))]
+        lines = sorted(
+            compute_lines_of_action(
+                self.robot,
+                self.data,
+                state.q,
+                located,
+                located_force,
+                list(dict.fromkeys(candidates)),
             ),
             key=lambda candidate: candidate.unexplained,
         )
-        point = locate_contact_point(self.meshes, self.data, state.q, line, self.config.kind)
+        line, point = lines[0], None
+        for candidate in lines:
+            found = locate_contact_point(
+                self.meshes, self.data, state.q, candidate, self.config.kind
+            )
+            if found is not None and not found.on_subtree:
+                line, point = candidate, found
+                break
+            if found is not None and point is None and candidate is lines[0]:
+                point = found
         ranked = (line.link, *(k for k in links if k != line.link))
         contacts: tuple[LocatedContact, ...] = ()
         if point is not None:

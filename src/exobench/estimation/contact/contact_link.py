@@ -91,6 +91,7 @@ class ContactLinkSearch:
             for joint in self._ids
         ]
         self._links = [self._link_of(model, joint) for joint in self._ids]
+        self._below: dict[str, tuple[str, ...]] = {}
         self.root_link = self._link_of(model, 1)
         """The floating base's link: touched when the base sees a force and no joint does."""
 
@@ -100,6 +101,26 @@ class ContactLinkSearch:
             if frame.parentJoint == joint and frame.type == pin.FrameType.BODY:
                 return str(frame.name)
         return str(model.names[joint])
+
+    def child_links(self, link: str) -> tuple[str, ...]:
+        """The links below ``link`` in the tree (the root link's: all the others)."""
+        if link not in self._below:
+            self._below[link] = self._links_below(link)
+        return self._below[link]
+
+    def _links_below(self, link: str) -> tuple[str, ...]:
+        model = self.robot.pinocchio
+        parent = 1 if link == self.root_link else None
+        for joint, name in zip(self._ids, self._links, strict=True):
+            if name == link:
+                parent = joint
+        if parent is None:
+            return ()
+        return tuple(
+            name
+            for joint, name in zip(self._ids, self._links, strict=True)
+            if joint != parent and parent in model.supports[joint]
+        )
 
     def exceeding(self, joint_torques_Nm: FloatArray) -> NDArray[np.bool_]:
         """Which joints' external torques exceed their thresholds."""

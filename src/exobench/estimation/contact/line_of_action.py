@@ -77,19 +77,56 @@ def compute_line_of_action(
     Raises:
         InvalidParameterError: If the force is too small to have a direction.
     """
+    return compute_lines_of_action(robot, data, q, residual, force_N, (link,))[0]
+
+
+def compute_lines_of_action(
+    robot: RobotModel,
+    data: pin.Data,
+    q: FloatArray,
+    residual: FloatArray,
+    force_N: FloatArray,
+    links: tuple[str, ...] | list[str],
+) -> list[LineOfAction]:
+    """`compute_line_of_action` for each of several links, the kinematics evaluated once.
+
+    Raises:
+        InvalidParameterError: If the force is too small to have a direction.
+    """
     force = np.asarray(force_N, dtype=float)
     magnitude = float(np.linalg.norm(force))
     if magnitude < 1e-6:
         raise InvalidParameterError("a line of action needs a non-zero force")
     model = robot.pinocchio
-    frame = robot.frame_id(link)
-    jacobian = pin.computeFrameJacobian(
-        model, data, q, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    frames = [robot.frame_id(link) for link in links]
+    # All candidates at once (the estimator tries a dozen links a step): (links x 6 x nv).
+    jacobians = np.array(
+        [
+            pin.getFrameJacobian(model, data, f, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+            for f in frames
+        ]
     )
-    origin = data.oMf[frame].translation.copy()
-    translational, rotational = jacobian[:3], jacobian[3:]
-    left = np.asarray(residual, dtype=float) - translational.T @ force
-    moment = np.linalg.lstsq(rotational.T, left, rcond=None)[0]
-    nearest = pin.skew(force) @ moment / magnitude**2  # F × n
-    unexplained = float(np.linalg.norm(left - rotational.T @ moment))
-    return LineOfAction(link, origin + nearest, force / magnitude, force, moment, unexplained)
+    translational, rotational = jacobians[:, :3], jacobians[:, 3:]
+    left = np.asarray(residual, dtype=float)[None, :] - np.einsum("kin,i->kn", translational, force)
+    # The least-squares moment ``(J_rᵀ)⁺ left`` by its normal equations: every link's ``J_r``
+    # holds the floating base's three rotations, so ``J_r J_rᵀ`` is invertible.
+    normal = rotational @ np.transpose(rotational, (0, 2, 1))
+    moments = np.linalg.solve(normal, np.einsum("kin,kn->ki", rotational, left)[:, :, None])[
+        :, :, 0
+    ]
+    unexplained = np.linalg.norm(left - np.einsum("kin,ki->kn", rotational, moments), axis=1)
+    nearest = np.cross(force, moments) / magnitude**2  # F × n
+    direction = force / magnitude
+    return [
+        LineOfAction(
+            link,
+            data.oMf[f].translation + nearest[k],
+            direction,
+            force,
+            moments[k],
+            float(unexplained[k]),
+        )
+        for k, (link, f) in enumerate(zip(links, frames, strict=True))
+    ]

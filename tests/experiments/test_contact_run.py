@@ -194,7 +194,10 @@ def test_a_seeded_sweep_of_random_pushes_is_estimated_and_reproducible(tmp_path)
     assert summary["motion"] == "stand" and summary["contacts_at_once"] == 1
     assert summary["point_error_median_m"] < 0.01
     assert summary["force_error_median_N"] < 1.0
-    assert (out / "contacts.csv").read_text().count("\n") == 5
+    table = (out / "contacts.csv").read_text().splitlines()
+    assert len(table) == 5 and table[0].endswith(",links_found")
+    # Each push's row names the links the estimate put it on.
+    assert all(row.split(",")[-1] for row in table[1:]), table
     again = tmp_path / "again"
     assert main(["contact-sweep", "--count", "4", "--out", str(again), "--quiet"]) == 0
     assert json.loads((again / "summary.json").read_text()) == summary

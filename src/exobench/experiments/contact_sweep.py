@@ -152,8 +152,8 @@ def run_contact_sweep(
     """Run the sweep into the run directory ``out``.
 
     Writes ``config.yaml``, ``contacts.csv`` (one row per contact: link, strength, fell,
-    latency, force error, link accuracy, point error) and ``summary.json`` (the medians and the
-    shares over all contacts, and each contact's figures).
+    latency, force error, link accuracy, point error, the links the estimate named) and
+    ``summary.json`` (the medians and the shares over all contacts, and each contact's figures).
 
     Returns:
         The content of ``summary.json``.
@@ -187,6 +187,7 @@ def run_contact_sweep(
                         "detection_latency_s": figures["detection_latency_s"],
                         "false_positive_s": figures["false_positive_s"] / len(probes),
                         **{k: contact[k] for k in CONTACT_FIGURES},
+                        "links_found": ";".join(contact["links_found"]),
                     }
                     for probe, contact in zip(probes, figures["contacts"], strict=True)
                 )
@@ -228,6 +229,7 @@ def run_contact_sweep(
             "link_accuracy",
             "point_error_median_m",
             "false_positive_s",
+            "links_found",
         ]
         lines = [",".join(columns)] + [
             ",".join("" if r[c] is None else str(r[c]) for c in columns) for r in rows

@@ -228,10 +228,13 @@ class MultiContactTracker:
         parents = [int(p) for p in model.parents]
         self._parents = parents
         candidates = set(self.samples.joints)
-        # A torso contact: the base's or the waist's link, or a limb's first link pushed
-        # through its joint's axes (which then sees nothing).
+        # A torso contact: the base's or the waist's link, or a limb's first or second link
+        # pushed through its joints' axes (which then see nothing: the hip roll's small link
+        # beside the pelvis, pushed near the hip's axes).
         self._torso_candidates = [
-            j for j in self.samples.joints if j in self.torso or parents[j] in self.torso
+            j
+            for j in self.samples.joints
+            if j in self.torso or parents[j] in self.torso or parents[parents[j]] in self.torso
         ]
         self._below: dict[int, list[int]] = {}
         for j in range(1, model.njoints):

@@ -233,3 +233,31 @@ def test_a_push_on_a_link_whose_joint_it_hardly_loads_is_placed_on_that_link(
     assert sum(link not in links for links in searched) > 0.5 * len(searched)
     assert placed.count(link) >= 0.95 * len(placed), placed[:10]
     assert np.median(errors) < 0.01
+
+
+def test_a_line_that_passes_beside_its_link_is_put_on_the_link_s_nearest_surface(jvrc, meshes):
+    """A weak push's line, a few degrees off, passes the forearm without crossing it."""
+    from exobench.estimation.contact.contact_point import nearest_contact_point
+    from exobench.estimation.contact.line_of_action import LineOfAction
+
+    model, data = jvrc.pinocchio, jvrc.create_data()
+    q = solve_standing_posture(jvrc).q
+    joint = int(model.frames[jvrc.frame_id("R_ELBOW_P_S")].parentJoint)
+    mesh = meshes.joint_mesh(joint)
+    pin.forwardKinematics(model, data, q)
+    placement = data.oMi[joint]
+    lo, hi = mesh.bounds
+    centre = placement.act((lo + hi) / 2.0)
+    direction = placement.rotation @ np.array([1.0, 0.0, 0.0])  # forwards, across the forearm
+    side = placement.rotation @ np.array([0.0, 1.0, 0.0])
+    for gap_m, expected in ((0.01, True), (0.1, False)):
+        # A line along x, beside the mesh's extent in y by ``gap_m``.
+        through = centre + (float(hi[1] - lo[1]) / 2.0 + gap_m) * side
+        line = LineOfAction("R_ELBOW_P_S", through, direction, 10.0 * direction, np.zeros(3))
+        assert locate_contact_point(meshes, data, q, line, "push") is None
+        point = nearest_contact_point(meshes, data, q, line, "push")
+        assert (point is not None) == expected
+        if point is not None:
+            assert point.link == "R_ELBOW_P_S" and not point.on_subtree
+            assert line.distance_to(point.point_m) < gap_m + 0.01
+            assert float(point.normal @ direction) < 0.0  # the side the push enters

@@ -25,6 +25,7 @@ from exobench.estimation.contact.contact_point import (
     ContactPoint,
     LinkMeshes,
     locate_contact_point,
+    nearest_contact_point,
 )
 from exobench.estimation.contact.line_of_action import LineOfAction, compute_lines_of_action
 from exobench.estimation.contact.momentum_observer import GeneralizedMomentumObserver
@@ -188,10 +189,10 @@ class ContactEstimator:
             return ContactEstimate(sensors.time_s, True, force, links, None, None, state.q)
         # One contact, several links over their thresholds (a strong push sways the robot and
         # loads its legs): the link a single force on it explains the residual best.
-        # The links a single force explains best first: those the search found, and the links
-        # one joint below them (a yaw link along its limb, whose joint the force's lever hardly
-        # loads, leaves its parent exceeding instead). The first whose line crosses its own
-        # surface is taken; failing that, the best line's point on its subtree.
+        # The links a single force explains best first: those the search found, and every link
+        # below them (a yaw link along its limb, whose joint the force's lever hardly loads,
+        # leaves its parent exceeding instead). The first whose line crosses its own surface is
+        # taken; failing that, the best line's point on its subtree, or its surface's nearest.
         candidates = [*links, *(c for k in links for c in self.search.child_links(k))]
         lines = sorted(
             compute_lines_of_action(
@@ -214,6 +215,8 @@ class ContactEstimator:
                 break
             if found is not None and point is None and candidate is lines[0]:
                 point = found
+        if point is None:
+            point = nearest_contact_point(self.meshes, self.data, state.q, line, self.config.kind)
         ranked = (line.link, *(k for k in links if k != line.link))
         contacts: tuple[LocatedContact, ...] = ()
         if point is not None:

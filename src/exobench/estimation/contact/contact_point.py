@@ -246,3 +246,61 @@ def locate_contact_point(
             link = line.link if not on_subtree else meshes.link_of(owners[k])
             return ContactPoint(link, np.asarray(points[k]), np.asarray(normals[k]), on_subtree)
     return None
+
+
+NEAREST_WITHIN_M = 0.05
+"""How far from the line of action a surface may be for `nearest_contact_point` to take it [m]."""
+
+
+def nearest_contact_point(
+    meshes: LinkMeshes,
+    data: pin.Data,
+    q: FloatArray,
+    line: LineOfAction,
+    kind: ContactKind = "push",
+    within_m: float = NEAREST_WITHIN_M,
+) -> ContactPoint | None:
+    """The point of the line's link nearest the line, where the line misses the link.
+
+    A weak force's direction is a few degrees off (1 N of noise on the base's force against an
+    8 N push), and its line, half a metre from the base, then passes a forearm by a centimetre
+    or two without crossing it. The link is still known; the contact is taken at the centre of
+    the link's triangle nearest the line among those that face the right way (against the
+    force for a push, along it for a pull).
+
+    Args:
+        meshes: The robot's link meshes.
+        data: The model's data (work space).
+        q: The configuration (the base state's estimate).
+        line: The line of action (world axes).
+        kind: ``push`` or ``pull``.
+        within_m: Farthest the triangle may be from the line [m].
+
+    Returns:
+        The point (``on_subtree`` False), or None where the link has no mesh or none of its
+        triangles is that near.
+    """
+    robot = meshes.robot
+    model = robot.pinocchio
+    pin.forwardKinematics(model, data, q)
+    joint = int(model.frames[robot.frame_id(line.link)].parentJoint)
+    triangles = meshes.joint_triangles(joint)
+    if triangles is None:
+        return None
+    placement = data.oMi[joint]
+    direction = placement.rotation.T @ line.direction
+    through = placement.actInv(np.asarray(line.point_m, dtype=float))
+    centres = triangles.vertices.mean(axis=1)
+    offsets = centres - through
+    distances = np.linalg.norm(offsets - np.outer(offsets @ direction, direction), axis=1)
+    facing = triangles.normals @ direction
+    distances[facing >= 0.0 if kind == "push" else facing <= 0.0] = np.inf
+    k = int(np.argmin(distances))
+    if not distances[k] <= within_m:
+        return None
+    return ContactPoint(
+        line.link,
+        np.asarray(placement.act(centres[k])),
+        np.asarray(placement.rotation @ triangles.normals[k]),
+        False,
+    )

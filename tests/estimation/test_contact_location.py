@@ -97,22 +97,33 @@ def test_a_push_on_the_back_of_the_trunk_is_placed_where_it_enters(jvrc, meshes)
         assert np.linalg.norm(located.point_m - truth) < 0.015
 
 
-def test_the_line_of_action_of_an_exact_force_passes_through_its_point(jvrc):
-    """Analytic: the generalized force of a known force at a known point on the forearm."""
+def _forearm_force(jvrc, seed, force):
+    """A bent posture, a point on the right forearm and a force there: its generalized force.
+
+    Returns:
+        The configuration, the point (world), the force's moment about the link's origin and
+        the generalized force ``J_tᵀF + J_rᵀn`` (all rows).
+    """
     model, data = jvrc.pinocchio, jvrc.create_data()
-    rng = np.random.default_rng(0)
+    rng = np.random.default_rng(seed)
     q = solve_standing_posture(jvrc).q.copy()
     q[7:] += rng.normal(0.0, 0.1, model.nq - 7)
     frame = jvrc.frame_id("R_ELBOW_P_S")
     pin.framesForwardKinematics(model, data, q)
     placement = data.oMf[frame]
     point = placement.act(np.array([0.02, -0.03, -0.12]))
-    force = np.array([5.0, -12.0, 7.0])
     jacobian = pin.computeFrameJacobian(
         model, data, q, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
     )
     moment = np.cross(point - placement.translation, force)
-    residual = jacobian.T @ np.concatenate([force, moment])
+    return q, point, moment, jacobian.T @ np.concatenate([force, moment])
+
+
+def test_the_line_of_action_of_an_exact_force_passes_through_its_point(jvrc):
+    """Analytic: the generalized force of a known force at a known point on the forearm."""
+    data = jvrc.create_data()
+    force = np.array([5.0, -12.0, 7.0])
+    q, point, moment, residual = _forearm_force(jvrc, 0, force)
     line = compute_line_of_action(jvrc, data, q, residual, force, "R_ELBOW_P_S")
     assert line.distance_to(point) < 1e-9
     np.testing.assert_allclose(line.moment_Nm, moment, atol=1e-9)
@@ -157,18 +168,9 @@ def test_the_lines_of_several_links_are_each_links_own(jvrc):
     from exobench.estimation.contact.line_of_action import compute_lines_of_action
 
     model, data = jvrc.pinocchio, jvrc.create_data()
-    rng = np.random.default_rng(1)
-    q = solve_standing_posture(jvrc).q.copy()
-    q[7:] += rng.normal(0.0, 0.1, model.nq - 7)
-    frame = jvrc.frame_id("R_ELBOW_P_S")
-    pin.framesForwardKinematics(model, data, q)
-    point = data.oMf[frame].act(np.array([0.02, -0.03, -0.12]))
     force = np.array([-4.0, 9.0, 3.0])
-    jacobian = pin.computeFrameJacobian(
-        model, data, q, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-    )
-    moment = np.cross(point - data.oMf[frame].translation, force)
-    residual = jacobian.T @ np.concatenate([force, moment]) + rng.normal(0.0, 0.05, model.nv)
+    q, _, _, exact = _forearm_force(jvrc, 1, force)
+    residual = exact + np.random.default_rng(2).normal(0.0, 0.05, model.nv)
     links = ["R_ELBOW_P_S", "R_SHOULDER_Y_S", "R_WRIST_Y_S", "WAIST_R_S"]
     lines = compute_lines_of_action(jvrc, data, q, residual, force, links)
     for link, line in zip(links, lines, strict=True):

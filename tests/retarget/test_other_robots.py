@@ -19,14 +19,20 @@ from exobench.robot.model import load_robot_model
 from tests.robot.test_bundled_robots import _needs_provider
 
 
+def _stoop_on(name, session):
+    """The 5 kg stoop (with the device) retargeted at 50 Hz to a bundled robot carrying the
+    load scaled to its mass and the device's: the robot and the result."""
+    _needs_provider(name)
+    bare = load_robot_model(robot_description(name))
+    recording = session_recording(session, "stoop_5kg_device")
+    load = robot_load_kg(recording.load_kg, recording.person_mass_kg, bare.total_mass_kg)
+    robot = with_load_and_device(bare, load, WornDeviceMass())
+    return robot, retarget_markers(recording.markers, robot, RetargetConfig(frame_step=2))
+
+
 @pytest.mark.slow
 def test_the_stoop_lift_on_g1_is_feasible_and_close_to_the_person(stoop_5kg_session):
-    _needs_provider("g1")
-    g1 = load_robot_model(robot_description("g1"))
-    recording = session_recording(stoop_5kg_session, "stoop_5kg_device")
-    load = robot_load_kg(recording.load_kg, recording.person_mass_kg, g1.total_mass_kg)
-    robot = with_load_and_device(g1, load, WornDeviceMass())
-    result = retarget_markers(recording.markers, robot, RetargetConfig(frame_step=2))
+    robot, result = _stoop_on("g1", stoop_5kg_session)
     quality = result.quality
     assert result.verdict == "ok", result.verdict
     assert result.identification.marker_rms_m <= 0.02
@@ -74,12 +80,7 @@ def test_the_stoop_lift_on_talos_is_feasible_with_every_marker(stoop_5kg_session
     # and the identification stopped at the first that raised the objective (2.3 cm RMS); a
     # step is now halved until it lowers it. Its torso stops at 45 degrees, so its hands reach
     # down past its shins: the barrier watches the pairs the solved motion brings near.
-    _needs_provider("talos")
-    talos = load_robot_model(robot_description("talos"))
-    recording = session_recording(stoop_5kg_session, "stoop_5kg_device")
-    load = robot_load_kg(recording.load_kg, recording.person_mass_kg, talos.total_mass_kg)
-    robot = with_load_and_device(talos, load, WornDeviceMass())
-    result = retarget_markers(recording.markers, robot, RetargetConfig(frame_step=2))
+    _, result = _stoop_on("talos", stoop_5kg_session)
     history = result.identification.rms_history_m
     # The objective falls at every step; the marker RMS, traded against the priors, nearly so.
     assert len(history) > 6 and history[-1] < 0.6 * history[1]

@@ -57,8 +57,11 @@ class FeasibilityConfig(StrictConfig):
             shows it; lifting moves below it.
         effort_ratio: Share of each effort limit the torque holding a posture may take (the
             rest is left to the motion's dynamics and to the evaluation's tracker) [-].
-        iterations: IK iterations per frame.
-        foot_cost: Cost of the sole tasks (the posture task costs 1) [-].
+        iterations: IK iterations per frame (four: with three, Talos's QPs chattered where
+            its torso's limit, its torque bound and the barrier engaged together, and the
+            filtered motion needed 104 % of the torso's motor).
+        foot_cost: Cost of the sole tasks (the posture task costs 1) [-]; 10⁴ holds the soles
+            where the barrier pushes a leg aside (at 100 a Talos sole slid 3.7 mm).
         self_collision_min_m: Least distance kept between links that may touch [m].
         self_collision_pairs: How many of the closest pairs the barrier watches per step.
         self_collision_watch_m: Pairs that stay farther apart than this all along the

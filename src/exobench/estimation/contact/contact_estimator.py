@@ -3,10 +3,10 @@
 Per reading: the base state (`BaseStateEstimator`), the generalized-momentum observer's residual
 (`GeneralizedMomentumObserver`), detection on the base force (`ContactDetector`); while a contact
 is on, the touched link (`ContactLinkSearch`, and the links below those it finds), the line of
-action (`compute_lines_of_action`) and the contact point on the mesh (`locate_contact_point`).
-With ``max_contacts`` above one, the
-`MultiContactTracker` takes the place of the last three: several contacts at once, each on a
-link's surface, their forces apart (the base force is only their sum).
+action (`compute_lines_of_action`) and the contact point on the mesh (`locate_contact_point`,
+`nearest_contact_point`). With ``max_contacts`` above one, the `MultiContactTracker` takes the
+place of the last three: several contacts at once, each on a link's surface, their forces
+apart (the base force is only their sum).
 """
 
 from __future__ import annotations
@@ -187,12 +187,12 @@ class ContactEstimator:
         located_force = rotation @ located[:3]
         if float(np.linalg.norm(located_force)) < 1e-6:
             return ContactEstimate(sensors.time_s, True, force, links, None, None, state.q)
-        # One contact, several links over their thresholds (a strong push sways the robot and
-        # loads its legs): the link a single force on it explains the residual best.
-        # The links a single force explains best first: those the search found, and every link
-        # below them (a yaw link along its limb, whose joint the force's lever hardly loads,
-        # leaves its parent exceeding instead). The first whose line crosses its own surface is
-        # taken; failing that, the best line's point on its subtree, or its surface's nearest.
+        # One contact: the links a single force on them explains the residual best, first. The
+        # candidates are those the search found (several where a strong push sways the robot
+        # and loads its legs) and every link below them (a yaw link along its limb, whose joint
+        # the force's lever hardly loads, leaves its parent exceeding instead). The first whose
+        # line crosses its own surface is taken; failing that, the best line's point on its
+        # subtree, or its link's surface nearest the line.
         candidates = [*links, *(c for k in links for c in self.search.child_links(k))]
         lines = sorted(
             compute_lines_of_action(

@@ -7,7 +7,8 @@ it, its normal along the force. So the kind of contact picks the crossing: the f
 along the force that the force enters, for a push; the last it leaves, for a pull. When the line
 misses the link's mesh (the link found is the parent of the one touched, its joint blind to the
 force's lever), the joined meshes of the link and of its subtree are tried, placed at the
-current configuration.
+current configuration. Where a weak force's line passes its link by a little, crossing nothing,
+`nearest_contact_point` takes the link's surface nearest the line.
 
 The meshes are the robot description's visual meshes (`pinocchio.buildGeomFromUrdf`, read by
 trimesh), each in its joint's frame, read once per link.

@@ -6,7 +6,8 @@ the motion does not excite (a constant joint angle traded against the offsets of
 beyond it; a segment that never moves relative to its markers): scales at their current values,
 offsets at their landmarks stretched with their links, unobserved joints at rest.
 
-It is minimized by Gauss–Newton on all unknowns at once. The normal matrix is block-arrow shaped
+It is minimized by Gauss–Newton on all unknowns at once, a step that raises the objective
+halved until it lowers it (`MAX_HALVINGS`). The normal matrix is block-arrow shaped
 (one ``nv × nv`` block per frame, coupled only through the morphing's few unknowns), so each
 step eliminates the frames (Schur complement) and solves for the morphing first, then each
 frame: ``O(frames)`` work. A scale never changes a rotation, so for given joint angles a marker

@@ -42,8 +42,9 @@ def test_the_chain_from_the_person_to_the_robots_assist(tmp_path):
     assert 0.5 < human["device_share_mean"] < 0.9
     assert summary["retarget"]["verdict"] == "ok"
     assert robot["verdict"] == "ok" and robot["waist_assist_peak_Nm"] < -80.0
-    # Measured 1.41 % RMS and 1.10 % at the peak (the tracker at most 0.6 times the sequence's
-    # own pace, 28 s steps; docs/retarget.md): within the 3 % RMS.
+    # Measured 2.38 % RMS and 2.13 % at the peak (1.41 % and 1.10 % before the identification
+    # halved its overshooting steps; the tracker at most 0.6 times the sequence's own pace, 28 s
+    # steps; docs/retarget.md): within the 3 % RMS.
     assert robot["waist_truth_rms_error_pct"] <= 3.0
     assert robot["waist_truth_peak_error_pct"] <= 3.0
     for name in (

@@ -11,6 +11,7 @@ joint velocities]``; with a fixed base, ``q`` and ``v`` hold the joints only.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -319,6 +320,16 @@ def check_physical_parameters(model: pin.Model, urdf_path: Path, first_joint: in
             )
 
 
+def _check_joints(owner: str, names: Iterable[str], joint_names: tuple[str, ...]) -> None:
+    """Raise `UnknownJointError` for the first of ``names`` the URDF lacks (``owner`` names it)."""
+    for name in names:
+        if name not in joint_names:
+            raise UnknownJointError(
+                f"{owner} names unknown joint '{name}'",
+                hint=f"valid joints: {format_choices(joint_names)}",
+            )
+
+
 def load_robot_model(
     description: RobotDescription | None = None,
     *,
@@ -371,12 +382,7 @@ def load_robot_model(
     check_physical_parameters(model, urdf_path, first)
 
     for group, names in description.joint_groups.items():
-        for name in names:
-            if name not in joint_names:
-                raise UnknownJointError(
-                    f"joint group '{group}' names unknown joint '{name}'",
-                    hint=f"valid joints: {format_choices(joint_names)}",
-                )
+        _check_joints(f"joint group '{group}'", names, joint_names)
     for role, name in description.frames.items():
         if not model.existFrame(name):
             raise UnknownFrameError(
@@ -391,12 +397,7 @@ def load_robot_model(
                 hint="fix the robot description's landmarks",
             )
     for segment, names in description.morph_segments.items():
-        for name in names:
-            if name not in joint_names:
-                raise UnknownJointError(
-                    f"morphing segment '{segment}' names unknown joint '{name}'",
-                    hint=f"valid joints: {format_choices(joint_names)}",
-                )
+        _check_joints(f"morphing segment '{segment}'", names, joint_names)
 
     base_joint = model.frames[2 if not fixed_base else 1].parentJoint
     for role in ("imu_accelerometer", "imu_gyrometer"):

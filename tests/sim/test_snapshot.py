@@ -59,3 +59,12 @@ def test_a_render_started_ahead_is_drawn_while_the_caller_works_or_cancelled(jvr
     cancelled.cancel()
     assert not os.path.exists(folder)
     assert cancelled._process is None
+
+
+def test_the_shadow_map_is_sized_to_the_picture_never_above_the_scenes():
+    from exobench.sim.snapshot_worker import shadow_map_size
+
+    assert shadow_map_size(320, 420, 4096) == 1024
+    assert shadow_map_size(640, 480, 4096) == 2048
+    assert shadow_map_size(2048, 1536, 4096) == 4096
+    assert shadow_map_size(320, 420, 512) == 512

@@ -29,6 +29,11 @@ class SensorNoise:
         self.config = config
         self.stream = stream
         self.rng = self._generator()
+        # Every channel off (the default): a reading passes unchanged, as it would channel by
+        # channel, without rebuilding it on every control period.
+        self._silent = not any(
+            value > 0.0 for name, value in config.model_dump().items() if name != "seed"
+        )
 
     def _generator(self) -> np.random.Generator:
         return np.random.default_rng(
@@ -46,6 +51,8 @@ class SensorNoise:
 
     def apply(self, sensors: Sensors) -> Sensors:
         """A copy of ``sensors`` with noise added to every enabled channel."""
+        if self._silent:
+            return sensors
         c = self.config
         return replace(
             sensors,

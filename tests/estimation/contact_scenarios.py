@@ -11,6 +11,7 @@ from exobench.control.controller import Controller
 from exobench.devices.contact_probe import ContactProbe, ContactProbeConfig, held_profile
 from exobench.estimation.contact.base_state import BaseStateEstimator
 from exobench.estimation.contact.momentum_observer import GeneralizedMomentumObserver
+from exobench.experiments.contact_run import nominal_joint_drives
 from exobench.experiments.recorder import Recorder
 from exobench.experiments.scenario import Scenario, ScenarioRun, hold_posture, run_scenario
 from exobench.robot.interface import Sensors
@@ -65,6 +66,7 @@ class ContactRun:
     robot: RobotModel
     readings: list[Sensors]
     run: ScenarioRun
+    sim: SimConfig
 
     def truth_at(self, time_s: float, columns: list[str]) -> np.ndarray:
         """The device truth's ``columns`` at the physics step nearest ``time_s``."""
@@ -87,7 +89,7 @@ def run_contact_scenario(
     scenario = Scenario(base.robot, base.sim, base.plan, duration_s, devices)
     log = SensorLog()
     run = run_scenario(scenario, (log,), show_progress=False)
-    return ContactRun(base.robot, log.readings, run)
+    return ContactRun(base.robot, log.readings, run, base.sim)
 
 
 @dataclass(frozen=True)
@@ -103,7 +105,9 @@ class Estimate:
 def estimate(run: ContactRun, gain_per_s: float = 50.0) -> list[Estimate]:
     """The base state and the observer along a run (from its first reading)."""
     base = BaseStateEstimator(run.robot)
-    observer = GeneralizedMomentumObserver(run.robot, gain_per_s)
+    observer = GeneralizedMomentumObserver(
+        run.robot, gain_per_s, nominal_joint_drives(run.robot, run.sim)
+    )
     state = base.reset(run.readings[0])
     observer.reset(state.q, state.v, run.readings[0])
     out = []

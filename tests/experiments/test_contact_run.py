@@ -287,9 +287,63 @@ def test_where_the_worn_device_pushes_is_estimated_against_its_straps(tmp_path):
     assert not summary["fell"]
     contacts = {c["truth_link"]: c for c in summary["contacts"]}
     assert set(contacts) == {"WAIST_R_S", "R_HIP_Y_S", "L_HIP_Y_S"}
-    # Measured: the trunk found 99.8 % of the time; the cuffs' pushes, through the hips' yaw
-    # axes, mostly on the hip roll's links (17-19 %); the forces split wrongly in height
-    # (the three contacts leave 15 unknowns to 15 loaded rows): docs/contact.md.
+    # Measured: the trunk found 99.8 % of the time, the cuffs' pushes (through the hips' yaw
+    # axes, which the hip roll's links explain nearly as well) on the thighs 80-81 %; the
+    # forces split wrongly in height (the three contacts leave 15 unknowns to 15 loaded rows):
+    # docs/contact.md.
     assert contacts["WAIST_R_S"]["link_accuracy"] >= 0.95
+    assert contacts["R_HIP_Y_S"]["link_accuracy"] >= 0.7
+    assert contacts["L_HIP_Y_S"]["link_accuracy"] >= 0.7
     header = (out / "contact.csv").read_text().splitlines()[0].split(",")
     assert "device_WAIST_R_S_true_force_x_N" in header
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("drives", "remove_acceleration"),
+    [(True, True), (False, True), (True, False)],
+    ids=["as-built", "rigid-bodies-only", "accelerometer-as-read"],
+)
+def test_the_untouched_lift_leaves_no_residual_once_drives_and_base_acceleration_are_known(
+    drives, remove_acceleration, monkeypatch
+):
+    """The observer's model includes the drives' armature and viscous friction (the world's
+    joints have 0.1 kg·m² and 0.5 N·m·s/rad), and the base state takes its own acceleration
+    out of the accelerometer. Over the untouched lift (measured): every joint's largest
+    residual under 0.1 N·m, the thresholds all at their 0.15 N·m floor (with the rigid bodies
+    alone the waist, hips and shoulders read 0.16-0.26 N·m); the base force's largest 0.59 N
+    (0.98 N with the accelerometer as read: the lift tilts the attitude by 0.09°)."""
+    from exobench.estimation.contact.joint_drives import JointDrives
+    from exobench.experiments import contact_run
+    from exobench.experiments.contact_run import ContactScenarioConfig
+
+    if not drives:
+        monkeypatch.setattr(
+            contact_run, "nominal_joint_drives", lambda robot, sim: JointDrives.none(robot.n_joints)
+        )
+    config = ContactScenarioConfig.model_validate(
+        {
+            "motion": "lift",
+            "duration_s": 2.6,
+            "estimator": {
+                "kind": "push",
+                # Low enough that the contact-free base force raises it (`calibrated_detector`):
+                # on_N is then 1.5 times the run's largest base force.
+                "detector": {"on_N": 0.3, "off_N": 0.15},
+                "base_state": {"remove_acceleration": remove_acceleration},
+            },
+        }
+    )
+    robot, thresholds, detector = contact_run.contact_thresholds(config)
+    floor = config.estimator.threshold_floor_Nm
+    largest_base_force = detector.on_N / config.estimator.threshold_margin
+    if drives:
+        assert thresholds.max() == pytest.approx(floor), dict(
+            zip(robot.joint_names, thresholds, strict=True)
+        )
+    else:
+        assert thresholds.max() > 1.5 * floor
+    if remove_acceleration:
+        assert largest_base_force < 0.7
+    else:
+        assert largest_base_force > 0.85

@@ -40,6 +40,7 @@ from exobench.estimation.contact.contact_estimator import (
 )
 from exobench.estimation.contact.contact_link import calibrate_joint_thresholds
 from exobench.estimation.contact.contact_point import LinkMeshes
+from exobench.estimation.contact.joint_drives import JointDrives
 from exobench.experiments.contact_monitor import ContactMonitor
 from exobench.experiments.posture_recorder import PostureRecorder, every
 from exobench.experiments.run_figures import SnapshotFigures
@@ -208,8 +209,11 @@ def _monitored_run(
     )
     devices = (*base.devices, *(ContactProbe(base.robot, probe) for probe in probes))
     scenario = Scenario(base.robot, base.sim, base.plan, duration_s, devices)
-    # The estimator knows the robot as the controller does (the model error off the world's).
-    estimator = ContactEstimator(believed, thresholds, config.estimator, meshes)
+    # The estimator knows the robot as the controller does (the model error off the world's),
+    # and its drives from their data sheet.
+    estimator = ContactEstimator(
+        believed, thresholds, config.estimator, meshes, nominal_joint_drives(believed, config.sim)
+    )
     monitor = ContactMonitor(estimator)
     plant = scenario.build_plant()
     # The simulator's configuration every period, for the render of the contacts.
@@ -219,6 +223,20 @@ def _monitored_run(
     )
     monitor.postures = [p.qpos for p in postures.postures]
     return run, monitor
+
+
+def nominal_joint_drives(robot: RobotModel, sim: SimConfig) -> JointDrives:
+    """Each joint's armature and viscous friction as its drive's data sheet gives them.
+
+    The world's joints are built from the same figures (`SimConfig.joints`), as a robot's
+    drives are sold with theirs; the Coulomb friction, which a data sheet does not pin down, is
+    left to the thresholds (identified by a calibration sweep where asked for).
+    """
+    dynamics = [sim.joints.joints.get(n, sim.joints.default) for n in robot.joint_names]
+    return JointDrives(
+        np.array([d.armature_kgm2 for d in dynamics]),
+        np.array([d.damping_Nms_per_rad for d in dynamics]),
+    )
 
 
 def contact_truth(run: Any, name: str, times: FloatArray) -> tuple[FloatArray, FloatArray]:

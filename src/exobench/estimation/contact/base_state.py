@@ -3,7 +3,13 @@
 The contact observer needs the whole state ``(q, v)`` of the floating-base model, and a robot
 measures only its joints. The base's orientation comes from the IMU: the gyro integrated on
 SO(3), its roll and pitch pulled towards the accelerometer's gravity direction (a complementary
-filter, as `SensorFallDetector` does for the tilt alone); yaw is the gyro's. Its position and
+filter, as `SensorFallDetector` does for the tilt alone); yaw is the gyro's. The accelerometer
+reads the specific force ``Rᵀ(a − g)``, so the acceleration ``a`` of its own point, taken from
+the leg odometry below (the world velocity of the point, differenced over the period), is
+removed before its direction is read: a moving base's acceleration turned the pull otherwise
+(0.1° of tilt during the lift, 1 N of the robot's weight in the base force the contacts are
+found from). The pull's low gain averages the differencing's noise away: what it integrates
+is the velocity's change. Its position and
 velocity come from the legs whose soles carry weight (leg odometry): a loaded sole does not move,
 so with the sole's position ``p_f(q)`` and Jacobian ``J_f(q)`` relative to the base,
 
@@ -38,10 +44,13 @@ class BaseStateConfig(StrictConfig):
 
     Attributes:
         attitude_gain_per_s: Pull of roll and pitch towards the accelerometer [1/s].
+        remove_acceleration: Take the accelerometer point's own acceleration (from the leg
+            odometry) out of its reading before the pull.
         stance_share: A sole carrying more than this share of the weight is in stance [-].
     """
 
     attitude_gain_per_s: float = Field(default=0.5, ge=0.0)
+    remove_acceleration: bool = True
     stance_share: float = Field(default=0.1, gt=0.0, lt=1.0)
 
 
@@ -97,6 +106,11 @@ class BaseStateEstimator:
             )
         # The IMU's axes in the base's: its readings turned into base axes.
         self.imu_in_base = (base.placement.inverse() * imu.placement).rotation
+        accelerometer = robot.description.frames.get("imu_accelerometer")
+        where = model.frames[model.getFrameId(accelerometer)] if accelerometer else imu
+        # The accelerometer's point in base axes: its velocity is the base's plus ω × r.
+        self.accelerometer_in_base = (base.placement.inverse() * where.placement).translation
+        self._accelerometer_velocity = np.zeros(3)
         self.soles = {side: robot.frame_id(f"{side}_sole") for side in robot.soles}
         self.weight_N = robot.total_mass_kg * G
         self.rotation = np.eye(3)
@@ -141,6 +155,7 @@ class BaseStateEstimator:
         position = -middle
         position[2] = -min(float((self.rotation @ p)[2]) for p, _ in soles.values())
         self.anchors = {side: position + self.rotation @ p for side, (p, _) in soles.items()}
+        self._accelerometer_velocity = np.zeros(3)
         return self._assemble(sensors, position, np.zeros(3), tuple(self._stance(sensors)))
 
     def step(self, sensors: Sensors) -> BaseState:
@@ -150,7 +165,27 @@ class BaseStateEstimator:
         self._time_s = sensors.time_s
         omega = self.imu_in_base @ np.asarray(sensors.gyro_rad_s, dtype=float)
         rotation = self.rotation @ np.asarray(pin.exp3(omega * dt))
+        joints = np.asarray(sensors.joint_positions_rad, dtype=float)
+        velocities = np.asarray(sensors.joint_velocities_rad_s, dtype=float)
+        soles = self._relative_soles(joints, velocities)
+        stance = self._stance(sensors)
+        if stance:
+            total = sum(stance.values())
+            linear = (
+                sum(
+                    load * (-pin.skew(omega) @ soles[side][0] - soles[side][1])
+                    for side, load in stance.items()
+                )
+                / total
+            )
+        else:  # in the air (a fall): no leg to tell the velocity
+            linear = self.state.v[:3].copy()
         specific = self.imu_in_base @ np.asarray(sensors.accelerometer_m_s2, dtype=float)
+        # The accelerometer's point's world velocity; its change over the period is ``a``.
+        point = rotation @ (linear + pin.skew(omega) @ self.accelerometer_in_base)
+        if c.remove_acceleration and stance and dt > 0:
+            specific = specific - rotation.T @ ((point - self._accelerometer_velocity) / dt)
+        self._accelerometer_velocity = point
         norm = float(np.linalg.norm(specific))
         if 0.5 * G < norm < 1.5 * G and c.attitude_gain_per_s > 0:
             # Turn the measured up (world axes) a share of the way onto the vertical.
@@ -159,12 +194,7 @@ class BaseStateEstimator:
             share = min(c.attitude_gain_per_s * dt, 1.0)
             rotation = np.asarray(pin.exp3(share * pin.log3(correction))) @ rotation
         self.rotation = rotation
-        joints = np.asarray(sensors.joint_positions_rad, dtype=float)
-        velocities = np.asarray(sensors.joint_velocities_rad_s, dtype=float)
-        soles = self._relative_soles(joints, velocities)
-        stance = self._stance(sensors)
         if stance:
-            total = sum(stance.values())
             position = (
                 sum(
                     load * (self.anchors[side] - rotation @ soles[side][0])
@@ -172,15 +202,8 @@ class BaseStateEstimator:
                 )
                 / total
             )
-            linear = (
-                sum(
-                    load * (-pin.skew(omega) @ soles[side][0] - soles[side][1])
-                    for side, load in stance.items()
-                )
-                / total
-            )
-        else:  # in the air (a fall): keep the last position, no leg to tell the velocity
-            position, linear = self.state.q[:3].copy(), self.state.v[:3].copy()
+        else:  # keep the last position
+            position = self.state.q[:3].copy()
         # Soles in the air follow the leg; they anchor where they land.
         for side, (relative, _) in soles.items():
             if side not in stance:

@@ -27,6 +27,7 @@ from exobench.estimation.contact.contact_point import (
     locate_contact_point,
     nearest_contact_point,
 )
+from exobench.estimation.contact.joint_drives import JointDrives
 from exobench.estimation.contact.line_of_action import LineOfAction, compute_lines_of_action
 from exobench.estimation.contact.momentum_observer import GeneralizedMomentumObserver
 from exobench.estimation.contact.multi_contact import (
@@ -69,8 +70,25 @@ class ContactEstimatorConfig(StrictConfig):
     threshold_margin: float = Field(default=1.5, ge=1.0)
     threshold_floor_Nm: float = Field(default=0.15, gt=0.0)
     location_smoothing_s: float = Field(default=0.1, ge=0.0, le=2.0)
+    location_motion_rad: float = Field(default=0.01, ge=0.0)
     max_contacts: int = Field(default=1, ge=1, le=6)
     multi: MultiContactConfig = MultiContactConfig()
+
+
+def location_time_constant_s(smoothing_s: float, motion_rad: float, speed_rad_s: float) -> float:
+    """The location average's time constant at a joint speed: ``τ / (1 + τ |q̇| / Δθ)`` [s].
+
+    Over the average the fastest joint turns by about ``Δθ`` at most (``motion_rad``; 0: no
+    limit), so that the residual averaged belongs to one configuration's Jacobian.
+
+    Args:
+        smoothing_s: ``τ``, the time constant at rest [s].
+        motion_rad: ``Δθ`` [rad].
+        speed_rad_s: The fastest joint's speed ``max|q̇|`` [rad/s].
+    """
+    if motion_rad <= 0:
+        return smoothing_s
+    return smoothing_s / (1.0 + smoothing_s * abs(speed_rad_s) / motion_rad)
 
 
 @dataclass(frozen=True)
@@ -116,6 +134,8 @@ class ContactEstimator:
             (`calibrate_joint_thresholds` on a contact-free run).
         config: The settings.
         meshes: The robot's link meshes (read from its description when None).
+        drives: The joints' armature and viscous friction, for the observer (None: the rigid
+            bodies alone).
     """
 
     def __init__(
@@ -124,12 +144,13 @@ class ContactEstimator:
         thresholds_Nm: FloatArray,
         config: ContactEstimatorConfig | None = None,
         meshes: LinkMeshes | None = None,
+        drives: JointDrives | None = None,
     ) -> None:
         self.config = config or ContactEstimatorConfig()
         c = self.config
         self.robot = robot
         self.base = BaseStateEstimator(robot, c.base_state)
-        self.observer = GeneralizedMomentumObserver(robot, c.observer_gain_per_s)
+        self.observer = GeneralizedMomentumObserver(robot, c.observer_gain_per_s, drives)
         self.detector = ContactDetector(c.detector)
         self.search = ContactLinkSearch(robot, thresholds_Nm)
         self.meshes = meshes or LinkMeshes(robot)
@@ -147,10 +168,13 @@ class ContactEstimator:
         self._located = np.zeros(robot.pinocchio.nv)
         self._time_s = 0.0
 
-    def _smoothed(self, residual: FloatArray, time_s: float, onset: bool) -> FloatArray:
-        """The residual averaged since the contact began (time constant `location_smoothing_s`)."""
+    def _smoothed(
+        self, residual: FloatArray, time_s: float, onset: bool, speed_rad_s: float
+    ) -> FloatArray:
+        """The residual averaged since the contact began (`location_time_constant_s`)."""
         dt, self._time_s = time_s - self._time_s, time_s
-        tau = self.config.location_smoothing_s
+        c = self.config
+        tau = location_time_constant_s(c.location_smoothing_s, c.location_motion_rad, speed_rad_s)
         if onset or tau <= 0:
             self._located = residual.copy()
         elif dt > 0:
@@ -174,7 +198,10 @@ class ContactEstimator:
         force, _ = self.observer.base_wrench_world(state.q)
         was_on = self.detector.in_contact
         detection = self.detector.step(sensors.time_s, force)
-        located = self._smoothed(residual, sensors.time_s, detection.in_contact and not was_on)
+        speed = float(np.max(np.abs(state.v[self.robot.base_dofs :]), initial=0.0))
+        located = self._smoothed(
+            residual, sensors.time_s, detection.in_contact and not was_on, speed
+        )
         if not detection.in_contact:
             if self.tracker is not None and was_on:
                 self.tracker.reset()

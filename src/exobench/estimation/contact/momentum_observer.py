@@ -16,6 +16,10 @@ about the base origin (`base_wrench_world` turns them to world axes). Discretely
     r[k+1] = e^{−KΔt} r[k] + (1 − e^{−KΔt}) ((p[k+1] − p[k]) / Δt − ū),
 
 with ``u = Sᵀτ + Σ J_fᵀF_f + Cᵀv − g``.
+
+The joints' drives (`JointDrives`) complete the model: the armature is on the joints' diagonal
+of ``M`` (``p_j += I_a,j v_j``; constant, so ``Ṁ`` and ``C`` are unchanged), and the gear's
+viscous friction takes ``b_j v_j`` from the motor torque the sensor reads (``u_j −= b_j v_j``).
 """
 
 from __future__ import annotations
@@ -27,6 +31,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from exobench.errors import InvalidParameterError
+from exobench.estimation.contact.joint_drives import JointDrives
 from exobench.robot.interface import Sensors
 from exobench.robot.model import RobotModel
 
@@ -39,13 +44,22 @@ class GeneralizedMomentumObserver:
     Args:
         robot: The robot model (free-flyer base; loads it carries included as point masses).
         gain_per_s: Observer gain ``K`` [1/s].
+        drives: The joints' armature and viscous friction (None: the rigid bodies alone).
     """
 
-    def __init__(self, robot: RobotModel, gain_per_s: float = 50.0) -> None:
+    def __init__(
+        self, robot: RobotModel, gain_per_s: float = 50.0, drives: JointDrives | None = None
+    ) -> None:
         if gain_per_s <= 0:
             raise InvalidParameterError("the observer gain [1/s] must be positive")
         self.robot = robot
         self.gain_per_s = gain_per_s
+        self.drives = drives or JointDrives.none(robot.n_joints)
+        if self.drives.armature_kgm2.size != robot.n_joints:
+            raise InvalidParameterError(
+                f"joint drives for {self.drives.armature_kgm2.size} joints given to a robot "
+                f"with {robot.n_joints}"
+            )
         model = robot.pinocchio
         self.data = model.createData()
         self.sensor_frames = {
@@ -64,9 +78,12 @@ class GeneralizedMomentumObserver:
         gravity = np.array(pin.computeGeneralizedGravity(model, data, q))
         # M v without forming M: RNEA at zero velocity with v as the acceleration is M v + g.
         momentum = np.array(pin.rnea(model, data, q, np.zeros(model.nv), v)) - gravity
+        joints = self.robot.base_dofs
+        velocities = v[joints:]
+        momentum[joints:] += self.drives.armature_kgm2 * velocities
         coriolis = pin.computeCoriolisMatrix(model, data, q, v)
         u = coriolis.T @ v - gravity
-        u[self.robot.base_dofs :] += sensors.joint_torques_Nm
+        u[joints:] += sensors.joint_torques_Nm - self.drives.viscous_Nms_per_rad * velocities
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
         for side, frame in self.sensor_frames.items():

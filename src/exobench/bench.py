@@ -247,10 +247,11 @@ def _estimator_step_times(config: Any, touched_when: int) -> tuple[list[float], 
         The steps while at least ``touched_when`` contacts are found, and those while none is.
     """
     from exobench.estimation.contact.contact_estimator import ContactEstimator
-    from exobench.experiments.contact_run import contact_scenario_run
+    from exobench.experiments.contact_run import contact_scenario_run, nominal_joint_drives
 
     robot, thresholds, _, monitor = contact_scenario_run(config)
-    estimator = ContactEstimator(robot, thresholds, config.estimator)
+    drives = nominal_joint_drives(robot, config.sim)
+    estimator = ContactEstimator(robot, thresholds, config.estimator, drives=drives)
     estimator.reset(monitor.readings[0])
     free: list[float] = []
     touched: list[float] = []

@@ -345,6 +345,12 @@ def _cmd_contact(args: argparse.Namespace) -> int:
             f"{_shown(contact['link_accuracy'], 100, '%', 0)} of the contact time, "
             f"point error {_shown(contact['point_error_median_m'], 1000, 'mm')} (median)"
         )
+        if "supported_hold_s" in contact:
+            print(
+                f"  over the device's supported hold ({contact['supported_hold_s']:.2f} s): "
+                f"link right {_shown(contact['supported_link_accuracy'], 100, '%', 0)}, force "
+                f"{_shown(contact['supported_force_error_share'], 100, '%', 0)} off (median)"
+            )
     rendered = ", render.png" if summary.get("render", {}).get("snapshot") else ""
     print(f"summary: {args.out / 'summary.json'}; figures: force.png, where.png{rendered}")
     return 0

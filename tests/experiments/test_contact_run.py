@@ -294,6 +294,13 @@ def test_where_the_worn_device_pushes_is_estimated_against_its_straps(tmp_path):
     assert contacts["WAIST_R_S"]["link_accuracy"] >= 0.95
     assert contacts["R_HIP_Y_S"]["link_accuracy"] >= 0.7
     assert contacts["L_HIP_Y_S"]["link_accuracy"] >= 0.7
+    # Issue 15: the links found during >= 90 % of the supported hold (the pressure at 90 % of
+    # its target and above: 2.08 s of the 3 s switched on; measured 100 % on all three). The
+    # net forces are 1.2-1.4 times the truth off (the vertical split), not within 10 %.
+    for contact in contacts.values():
+        assert contact["supported_hold_s"] > 1.5, contact
+        assert contact["supported_link_accuracy"] >= 0.9, contact
+        assert contact["supported_force_error_share"] is not None, contact
     header = (out / "contact.csv").read_text().splitlines()[0].split(",")
     assert "device_WAIST_R_S_true_force_x_N" in header
 

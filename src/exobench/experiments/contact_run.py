@@ -266,12 +266,15 @@ class ProbeTruth:
         link: The link it touches.
         force_N: Its force, world axes (readings x 3) [N].
         point_m: Where it acts, the estimator's world (readings x 3) [m].
+        supported: For a worn device's contact, the readings of its supported hold
+            (`supported_readings`); None for a probe.
     """
 
     name: str
     link: str
     force_N: FloatArray
     point_m: FloatArray
+    supported: NDArray[np.bool_] | None = None
 
 
 def match_contacts(
@@ -363,6 +366,9 @@ def contact_figures(
     right: list[list[bool]] = [[] for _ in truths]
     point_errors: list[list[float]] = [[] for _ in truths]
     force_errors: list[list[float]] = [[] for _ in truths]
+    # A worn device's contacts over its supported hold alone: right (or not), force error.
+    held_right: list[list[bool]] = [[] for _ in truths]
+    held_force: list[list[float]] = [[] for _ in truths]
     line_errors: list[float] = []
     found: list[set[str]] = [set() for _ in truths]
     for k, estimate in enumerate(estimates):
@@ -372,12 +378,19 @@ def contact_figures(
                 continue
             c = pairs.get(i)
             contact = estimate.contacts[c] if c is not None else None
-            right[i].append(contact is not None and body_of(contact.link) == body_of(truth.link))
+            is_right = contact is not None and body_of(contact.link) == body_of(truth.link)
+            right[i].append(is_right)
+            held = truth.supported is not None and bool(truth.supported[k])
+            if held:
+                held_right[i].append(is_right)
             if contact is None:
                 continue
             found[i].add(contact.link)
             point_errors[i].append(float(np.linalg.norm(contact.point_m - truth.point_m[k])))
             force_errors[i].append(float(np.linalg.norm(contact.force_N - truth.force_N[k])))
+            if held:
+                error = float(np.linalg.norm(contact.force_N - truth.force_N[k]))
+                held_force[i].append(error / max(float(np.linalg.norm(truth.force_N[k])), 1e-9))
             if estimate.line is not None and len(truths) == 1:
                 line_errors.append(estimate.line.distance_to(truth.point_m[k]))
 
@@ -410,6 +423,17 @@ def contact_figures(
                 "point_error_median_m": median(point_errors[i]),
                 "force_error_N": median(force_errors[i]),
                 "force_peak_N": float(np.linalg.norm(truth.force_N, axis=1).max()),
+                **(
+                    {
+                        "supported_hold_s": float(np.sum(truth.supported) * period),
+                        "supported_link_accuracy": float(np.mean(held_right[i]))
+                        if held_right[i]
+                        else None,
+                        "supported_force_error_share": median(held_force[i]),
+                    }
+                    if truth.supported is not None
+                    else {}
+                ),
             }
             for i, truth in enumerate(truths)
         ],
@@ -601,7 +625,8 @@ def device_contact_truths(
     columns = list(run.device_columns)
     rows = np.clip(np.searchsorted(truth[:, 0], times), 0, truth.shape[0] - 1)
     devices = run.plant.scene.devices
-    contacts: list[tuple[str, FloatArray, FloatArray]] = []  # link, force, point in the link
+    # The device's truth prefix, the link, the force, the point in the link.
+    contacts: list[tuple[str, str, FloatArray, FloatArray]] = []
     for device in devices:
         prefix = device_truth_prefix(device, devices)
         by_link: dict[str, list[tuple[str, FloatArray]]] = {}
@@ -612,19 +637,54 @@ def device_contact_truths(
             for stem, _ in anchors:
                 index = np.array([columns.index(f"{prefix}{stem}_f{a}_N") for a in "xyz"])
                 force += truth[np.ix_(rows, index)]
-            contacts.append((link, force, np.mean([p for _, p in anchors], axis=0)))
+            contacts.append((prefix, link, force, np.mean([p for _, p in anchors], axis=0)))
     # Each estimate's configuration placed once for every link.
     model, data = robot.pinocchio, robot.create_data()
-    frames = [robot.frame_id(link) for link, _, _ in contacts]
+    frames = [robot.frame_id(link) for _, link, _, _ in contacts]
     points = np.empty((len(contacts), times.size, 3))
     for k, estimate in enumerate(estimates):
         pin.framesForwardKinematics(model, data, estimate.q)
-        for c, (frame, (_, _, local)) in enumerate(zip(frames, contacts, strict=True)):
+        for c, (frame, (_, _, _, local)) in enumerate(zip(frames, contacts, strict=True)):
             points[c, k] = data.oMf[frame].act(local)
+    held = {}
+    for device in devices:
+        prefix = device_truth_prefix(device, devices)
+        held[prefix] = supported_readings(device, prefix, truth, columns, rows)
     return [
-        ProbeTruth(f"device_{link}", link, force, points[c])
-        for c, (link, force, _) in enumerate(contacts)
+        ProbeTruth(f"device_{link}", link, force, points[c], held[prefix])
+        for c, (prefix, link, force, _) in enumerate(contacts)
     ]
+
+
+SUPPORTED_PRESSURE_SHARE = 0.9
+"""A pneumatic device supports once its pressure is this share of its target [-]."""
+
+
+def supported_readings(
+    device: Any, prefix: str, truth: FloatArray, columns: list[str], rows: NDArray[np.int_]
+) -> NDArray[np.bool_]:
+    """The readings (truth ``rows``) of a worn device's supported hold.
+
+    A device that logs its pressure supports while the pressure is at least
+    `SUPPORTED_PRESSURE_SHARE` of its target (the fill and the vent are not the hold); one with
+    a switch schedule, while it is on; any other, always.
+
+    Args:
+        device: The device.
+        prefix: Its columns' prefix in the plant's device log (`device_truth_prefix`).
+        truth: The plant's device log.
+        columns: Its columns.
+        rows: The log's row of each reading.
+    """
+    config = getattr(device, "config", None)
+    target = getattr(config, "target_pressure_MPa", None)
+    name = f"{prefix}pressure_MPa"
+    if target is not None and name in columns:
+        return np.asarray(truth[rows, columns.index(name)] >= SUPPORTED_PRESSURE_SHARE * target)
+    schedule = getattr(config, "schedule", None)
+    if schedule is not None:
+        return np.array([schedule.is_on(float(t)) for t in truth[rows, 0]])
+    return np.ones(rows.size, dtype=bool)
 
 
 def write_contact_table(

@@ -234,8 +234,14 @@ class ContactEstimator:
         )
         line, point = lines[0], None
         for candidate in lines:
+            # A subtree's point is taken for the best line only: the others try their own link.
             found = locate_contact_point(
-                self.meshes, self.data, state.q, candidate, self.config.kind
+                self.meshes,
+                self.data,
+                state.q,
+                candidate,
+                self.config.kind,
+                subtree=candidate is lines[0],
             )
             if found is not None and not found.on_subtree:
                 line, point = candidate, found

@@ -204,6 +204,7 @@ def locate_contact_point(
     q: FloatArray,
     line: LineOfAction,
     kind: ContactKind = "push",
+    subtree: bool = True,
 ) -> ContactPoint | None:
     """The contact point of a line of action on its link's surface (or its subtree's).
 
@@ -213,9 +214,10 @@ def locate_contact_point(
         q: The configuration (the base state's estimate).
         line: The line of action (world axes).
         kind: ``push`` (the force enters the surface there) or ``pull`` (it leaves it).
+        subtree: Try the subtree's meshes where the line misses the link's own.
 
     Returns:
-        The point, or None when the line misses the link and its subtree.
+        The point, or None when the line misses the link (and its subtree).
     """
     robot = meshes.robot
     model = robot.pinocchio
@@ -224,7 +226,10 @@ def locate_contact_point(
     start = line.point_m - RAY_REACH_M * line.direction
     # The link's own mesh first, then those of its subtree (each crossed in its joint's frame,
     # where its triangles' search tree is built once).
-    for joints, on_subtree in (([joint], False), (list(model.subtrees[joint])[1:], True)):
+    searched = [([joint], False)]
+    if subtree:
+        searched.append((list(model.subtrees[joint])[1:], True))
+    for joints, on_subtree in searched:
         points: list[FloatArray] = []
         normals: list[FloatArray] = []
         distances: list[float] = []

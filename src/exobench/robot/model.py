@@ -76,6 +76,8 @@ class RobotModel:
     soles: dict[str, Sole]
     point_masses: tuple[PointMass, ...] = ()
     joint_names: tuple[str, ...] = field(default=())
+    # `frame_id`'s answers: the estimators ask for a dozen frames on every reading.
+    _frame_ids: dict[str, int] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
     def urdf_path(self) -> Path:
@@ -177,14 +179,18 @@ class RobotModel:
         Raises:
             UnknownFrameError: If no such frame exists.
         """
-        name = self.description.frames.get(name, name)
+        known = self._frame_ids.get(name)
+        if known is not None:
+            return known
+        asked, name = name, self.description.frames.get(name, name)
         if not self.pinocchio.existFrame(name):
             names = [f.name for f in self.pinocchio.frames]
             raise UnknownFrameError(
                 f"unknown frame '{name}' for {self.description.name}",
                 hint=f"valid frames: {format_choices(names)}",
             )
-        return int(self.pinocchio.getFrameId(name))
+        self._frame_ids[asked] = int(self.pinocchio.getFrameId(name))
+        return self._frame_ids[asked]
 
     def joint_position_limits(self) -> tuple[FloatArray, FloatArray]:
         """Lower and upper joint position limits [rad], in joint order."""

@@ -117,7 +117,18 @@ def compute_lines_of_action(
         :, :, 0
     ]
     unexplained = np.linalg.norm(left - np.einsum("kin,ki->kn", rotational, moments), axis=1)
-    nearest = np.cross(force, moments) / magnitude**2  # F × n
+    # F × n for every link (numpy.cross costs tens of µs on a dozen 3-vectors).
+    f, m = force, moments
+    nearest = (
+        np.column_stack(
+            [
+                f[1] * m[:, 2] - f[2] * m[:, 1],
+                f[2] * m[:, 0] - f[0] * m[:, 2],
+                f[0] * m[:, 1] - f[1] * m[:, 0],
+            ]
+        )
+        / magnitude**2
+    )
     direction = force / magnitude
     return [
         LineOfAction(

@@ -387,10 +387,10 @@ def contact_figures(
                 continue
             found[i].add(contact.link)
             point_errors[i].append(float(np.linalg.norm(contact.point_m - truth.point_m[k])))
-            force_errors[i].append(float(np.linalg.norm(contact.force_N - truth.force_N[k])))
+            error = float(np.linalg.norm(contact.force_N - truth.force_N[k]))
+            force_errors[i].append(error)
             if held:
-                error = float(np.linalg.norm(contact.force_N - truth.force_N[k]))
-                held_force[i].append(error / max(float(np.linalg.norm(truth.force_N[k])), 1e-9))
+                held_force[i].append(error / float(np.linalg.norm(truth.force_N[k])))
             if estimate.line is not None and len(truths) == 1:
                 line_errors.append(estimate.line.distance_to(truth.point_m[k]))
 
@@ -625,19 +625,22 @@ def device_contact_truths(
     columns = list(run.device_columns)
     rows = np.clip(np.searchsorted(truth[:, 0], times), 0, truth.shape[0] - 1)
     devices = run.plant.scene.devices
-    # The device's truth prefix, the link, the force, the point in the link.
-    contacts: list[tuple[str, str, FloatArray, FloatArray]] = []
+    # Each contact's supported hold, link, force and point in the link.
+    contacts: list[tuple[NDArray[np.bool_], str, FloatArray, FloatArray]] = []
     for device in devices:
         prefix = device_truth_prefix(device, devices)
         by_link: dict[str, list[tuple[str, FloatArray]]] = {}
         for stem, link, point in device.contact_columns:
             by_link.setdefault(link, []).append((stem, point))
+        if not by_link:
+            continue
+        held = supported_readings(device, prefix, truth, columns, rows)
         for link, anchors in by_link.items():
             force = np.zeros((times.size, 3))
             for stem, _ in anchors:
                 index = np.array([columns.index(f"{prefix}{stem}_f{a}_N") for a in "xyz"])
                 force += truth[np.ix_(rows, index)]
-            contacts.append((prefix, link, force, np.mean([p for _, p in anchors], axis=0)))
+            contacts.append((held, link, force, np.mean([p for _, p in anchors], axis=0)))
     # Each estimate's configuration placed once for every link.
     model, data = robot.pinocchio, robot.create_data()
     frames = [robot.frame_id(link) for _, link, _, _ in contacts]
@@ -646,13 +649,9 @@ def device_contact_truths(
         pin.framesForwardKinematics(model, data, estimate.q)
         for c, (frame, (_, _, _, local)) in enumerate(zip(frames, contacts, strict=True)):
             points[c, k] = data.oMf[frame].act(local)
-    held = {}
-    for device in devices:
-        prefix = device_truth_prefix(device, devices)
-        held[prefix] = supported_readings(device, prefix, truth, columns, rows)
     return [
-        ProbeTruth(f"device_{link}", link, force, points[c], held[prefix])
-        for c, (prefix, link, force, _) in enumerate(contacts)
+        ProbeTruth(f"device_{link}", link, force, points[c], held)
+        for c, (held, link, force, _) in enumerate(contacts)
     ]
 
 

@@ -9,9 +9,11 @@ the leg odometry below (the world velocity of the point, differenced over the pe
 removed before its direction is read: a moving base's acceleration turned the pull otherwise
 (0.1° of tilt during the lift, 1 N of the robot's weight in the base force the contacts are
 found from). The pull's low gain averages the differencing's noise away: what it integrates
-is the velocity's change. Its position and
-velocity come from the legs whose soles carry weight (leg odometry): a loaded sole does not move,
-so with the sole's position ``p_f(q)`` and Jacobian ``J_f(q)`` relative to the base,
+is the velocity's change.
+
+The base's position and velocity come from the legs whose soles carry weight (leg odometry): a
+loaded sole does not move, so with the sole's position ``p_f(q)`` and Jacobian ``J_f(q)``
+relative to the base,
 
     p_base = p_sole − R p_f(q),        v_base = −ω × p_f(q) − J_f(q) q̇        (base axes),
 
@@ -106,8 +108,11 @@ class BaseStateEstimator:
             )
         # The IMU's axes in the base's: its readings turned into base axes.
         self.imu_in_base = (base.placement.inverse() * imu.placement).rotation
-        accelerometer = robot.description.frames.get("imu_accelerometer")
-        where = model.frames[model.getFrameId(accelerometer)] if accelerometer else imu
+        where = (
+            model.frames[robot.frame_id(robot.frame_name("imu_accelerometer"))]
+            if "imu_accelerometer" in robot.description.frames
+            else imu
+        )
         # The accelerometer's point in base axes: its velocity is the base's plus ω × r.
         self.accelerometer_in_base = (base.placement.inverse() * where.placement).translation
         self._accelerometer_velocity = np.zeros(3)

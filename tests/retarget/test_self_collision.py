@@ -74,13 +74,17 @@ def test_the_barrier_jacobian_is_pinks_and_matches_finite_differences(jvrc, coll
 
     whole = WholeArraySelfCollisionBarrier(12, gain=50.0, d_min=0.01)
     plain = SelfCollisionBarrier(12, gain=50.0, d_min=0.01)
-    checked = 0
+    checked = overlapping = 0
+    # Some of the closest pairs overlap in these postures (checked below).
     for q in _random_postures(jvrc, 3, seed=2, spread=0.2):
         analytic = whole.compute_jacobian(configuration(q))
         reference = plain.compute_jacobian(configuration(q, pink.Configuration))
-        np.testing.assert_allclose(analytic, reference, atol=1e-12)
-        # Pink's rows: d|w₁ − w₂| of the 12 closest pairs (those separated: the gradient).
+        # Pink's rows are d|w₁ − w₂| of the 12 closest pairs: the distance's gradient where the
+        # hulls are apart, its opposite where they overlap (the distance is then −|w₁ − w₂|),
+        # which the barrier's rows turn round.
         pairs = np.argpartition(-distances(q), -12)[-12:]
+        sign = np.where(distances(q)[pairs] < 0.0, -1.0, 1.0)
+        np.testing.assert_allclose(analytic, sign[:, None] * reference, atol=1e-12)
         numeric = np.zeros_like(analytic)
         coarse = np.zeros_like(analytic)
         for k in range(model.nv):
@@ -92,8 +96,9 @@ def test_the_barrier_jacobian_is_pinks_and_matches_finite_differences(jvrc, coll
                 out[:, k] = (plus - minus) / (2 * eps)
         # Where nearest features switch (parallel faces of two hulls) the distance has a kink
         # and no derivative; finite differences at two step sizes disagree there.
-        separated = distances(q)[pairs] > 0.0
-        smooth = separated & (np.abs(numeric - coarse).max(axis=1) < 1e-4)
+        smooth = np.abs(numeric - coarse).max(axis=1) < 1e-4
         np.testing.assert_allclose(analytic[smooth], numeric[smooth], atol=1e-6)
         checked += int(smooth.sum())
+        overlapping += int((smooth & (sign < 0)).sum())
     assert checked >= 15
+    assert overlapping >= 1

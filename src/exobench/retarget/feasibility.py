@@ -236,13 +236,17 @@ def make_feasible(
         def step_velocity(dt: float, limits: list[Limit]) -> FloatArray:
             # Where the constraints cannot all hold in one step (the CoM too far out for the
             # joints' speed, a barrier against a limit), the softest ones yield in turn: first the
-            # barrier, then the torque bound, then the balance inequality. The quality check then
-            # reports what failed. The joints' own limits always hold (as the QP's bounds).
+            # torque bound, then the balance inequality; the barrier last, since hulls cannot
+            # pass through each other and a pair it holds stays held by standing still (dropped
+            # first, a Talos gripper went 2-12 cm into a shin). The quality check then reports
+            # what failed. The joints' own limits always hold (as the QP's bounds).
             joints = [lim for lim in limits if lim is position_limit or lim is velocity_limit]
             rows = [lim for lim in limits if lim not in joints]
             hard = [lim for lim in rows if lim is not torque]
             attempts: list[tuple[list[Limit], list[Any]]] = [
                 (rows, guards),
+                (hard, guards),
+                ([], guards),
                 (rows, []),
                 (hard, []),
                 ([lim for lim in hard if lim is not balance], []),

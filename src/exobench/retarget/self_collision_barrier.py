@@ -153,7 +153,10 @@ class WholeArraySelfCollisionBarrier(SelfCollisionBarrier):  # type: ignore[misc
         bound = np.array(
             [self.gain[i] * self.gain_function(self._barrier[i]) for i in range(self.dim)]
         )
-        return -self._jacobian / dt, bound
+        # A pair already closer than d_min is held there, not asked to part at gain times its
+        # shortfall: from inside (4 cm at 50 /s: 2 m/s) no step could, and the QP, left without
+        # a solution, dropped the barrier altogether. Held, ``q̇ = 0`` always satisfies it.
+        return -self._jacobian / dt, np.maximum(bound, 0.0)
 
     def _pair_masks(self, configuration: Configuration) -> tuple[FloatArray, FloatArray]:
         """Per pair, the velocity columns that move its first and its second hull (pairs x nv).
@@ -194,7 +197,11 @@ class WholeArraySelfCollisionBarrier(SelfCollisionBarrier):  # type: ignore[misc
         length = np.sqrt(np.einsum("ij,ij->i", gap, gap))
         # Pink leaves the row of a pair whose nearest points coincide at zero (np.allclose).
         touching = np.all(np.abs(gap) <= 1e-8 + 1e-5 * np.abs(second), axis=1)
-        normal = gap / np.where(touching, 1.0, length)[:, None]
+        # The distance is |p₁ − p₂| apart and −|p₁ − p₂| overlapping (each nearest point then
+        # lies inside the other hull): its rate is ±n·(ṗ₁ − ṗ₂), the sign the distance's. Without
+        # it a pair that overlapped was driven deeper, 4-12 cm into a Talos shin.
+        sign = np.where(distances[closest] < 0.0, -1.0, 1.0)
+        normal = sign[:, None] * gap / np.where(touching, 1.0, length)[:, None]
         # Both hulls' points at once: [n; w × n]ᵀ (v₀, ω) for w = w₁, then w = w₂.
         points = np.vstack([first, second])
         normals = np.vstack([normal, normal])

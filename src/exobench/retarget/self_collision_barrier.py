@@ -148,7 +148,7 @@ class WholeArraySelfCollisionBarrier(SelfCollisionBarrier):  # type: ignore[misc
     def compute_qp_inequalities(
         self, configuration: Configuration, dt: float = 1e-3
     ) -> tuple[FloatArray, FloatArray]:
-        """Pink's barrier inequalities ``(G, h)`` of ``G Δq ≤ h``."""
+        """Pink's barrier inequalities ``(G, h)`` of ``G Δq ≤ h``, a pair inside ``d_min`` held."""
         self._refresh(configuration)
         bound = np.array(
             [self.gain[i] * self.gain_function(self._barrier[i]) for i in range(self.dim)]

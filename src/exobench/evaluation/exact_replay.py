@@ -214,7 +214,7 @@ def replay_measured_angles(
     kept = (ranked(result, series[:, torques], gaps), gaps, result, 1)
     if total > 1:
         upper = upper_body_joints(robot)
-        dynamics = [scenario.sim.joints.joints.get(n, scenario.sim.joints.default) for n in names]
+        dynamics = [scenario.sim.joints.of(n) for n in names]
         armature = np.array([d.armature_kgm2 for d in dynamics])
         inertia = upper_body_inertia(robot, target, upper, armature)
         slow = butter(2, cutoff_hz / (0.5 * rate_hz))

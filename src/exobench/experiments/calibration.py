@@ -104,7 +104,7 @@ def calibrate(
 
 def configured_truth(config: CalibrationConfig, joint: str) -> dict[str, float]:
     """What the simulated world was given at ``joint`` (the identification's truth)."""
-    dynamics = config.sim.joints.joints.get(joint, config.sim.joints.default)
+    dynamics = config.sim.joints.of(joint)
     return {
         "coulomb_Nm": dynamics.frictionloss_Nm,
         "viscous_Nms_per_rad": dynamics.damping_Nms_per_rad,

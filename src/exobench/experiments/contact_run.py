@@ -232,7 +232,7 @@ def nominal_joint_drives(robot: RobotModel, sim: SimConfig) -> JointDrives:
     drives are sold with theirs; the Coulomb friction, which a data sheet does not pin down, is
     left to the thresholds (identified by a calibration sweep where asked for).
     """
-    dynamics = [sim.joints.joints.get(n, sim.joints.default) for n in robot.joint_names]
+    dynamics = [sim.joints.of(n) for n in robot.joint_names]
     return JointDrives(
         np.array([d.armature_kgm2 for d in dynamics]),
         np.array([d.damping_Nms_per_rad for d in dynamics]),

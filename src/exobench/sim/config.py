@@ -51,6 +51,10 @@ class JointDynamicsConfig(StrictConfig):
     default: JointDynamics = JointDynamics()
     joints: dict[str, JointDynamics] = Field(default_factory=dict)
 
+    def of(self, joint: str) -> JointDynamics:
+        """The dynamics of ``joint``: its own where listed, else the default."""
+        return self.joints.get(joint, self.default)
+
 
 class ContactConfig(StrictConfig):
     """Foot–floor contact.

@@ -307,7 +307,7 @@ def _add_servos(
         joint = spec.joint(name)
         if joint is None:
             raise SimulationError(f"joint '{name}' of the robot model is missing in MuJoCo")
-        dynamics = config.joints.joints.get(name, config.joints.default)
+        dynamics = config.joints.of(name)
         joint.armature = dynamics.armature_kgm2
         joint.damping = [dynamics.damping_Nms_per_rad, 0.0, 0.0]
         joint.frictionloss = dynamics.frictionloss_Nm

@@ -170,6 +170,7 @@ class BaseStateEstimator:
         self._time_s = sensors.time_s
         omega = self.imu_in_base @ np.asarray(sensors.gyro_rad_s, dtype=float)
         rotation = self.rotation @ np.asarray(pin.exp3(omega * dt))
+        spin = pin.skew(omega)  # ω ×
         joints = np.asarray(sensors.joint_positions_rad, dtype=float)
         velocities = np.asarray(sensors.joint_velocities_rad_s, dtype=float)
         soles = self._relative_soles(joints, velocities)
@@ -178,7 +179,7 @@ class BaseStateEstimator:
             total = sum(stance.values())
             linear = (
                 sum(
-                    load * (-pin.skew(omega) @ soles[side][0] - soles[side][1])
+                    load * (-spin @ soles[side][0] - soles[side][1])
                     for side, load in stance.items()
                 )
                 / total
@@ -187,7 +188,7 @@ class BaseStateEstimator:
             linear = self.state.v[:3].copy()
         specific = self.imu_in_base @ np.asarray(sensors.accelerometer_m_s2, dtype=float)
         # The accelerometer's point's world velocity; its change over the period is ``a``.
-        point = rotation @ (linear + pin.skew(omega) @ self.accelerometer_in_base)
+        point = rotation @ (linear + spin @ self.accelerometer_in_base)
         if c.remove_acceleration and stance and dt > 0:
             specific = specific - rotation.T @ ((point - self._accelerometer_velocity) / dt)
         self._accelerometer_velocity = point

@@ -9,7 +9,11 @@ import pytest
 
 from exobench.errors import InvalidParameterError
 from exobench.estimation.contact.contact_link import ContactLinkSearch, calibrate_joint_thresholds
-from exobench.estimation.contact.contact_point import LinkMeshes, locate_contact_point
+from exobench.estimation.contact.contact_point import (
+    LinkMeshes,
+    locate_contact_point,
+    pick_crossing,
+)
 from exobench.estimation.contact.line_of_action import compute_line_of_action
 from exobench.robot.standing_posture import solve_standing_posture
 from tests.estimation.contact_scenarios import ELBOW_PULL, estimate, pull, run_contact_scenario
@@ -54,7 +58,14 @@ def _located(run, meshes, kind):
             links = search.find(residual[6:])
             assert len(links) == 1, (time_s, links)
             line = compute_line_of_action(run.robot, data, q, residual, force, links[0])
-            point = locate_contact_point(meshes, data, q, line, kind)
+            # The lines' pass placed the bodies at q: the point is the same without placing
+            # them again.
+            point = locate_contact_point(meshes, data, q, line, kind, kinematics=False)
+            again = locate_contact_point(meshes, run.robot.create_data(), q, line, kind)
+            assert (point is None) == (again is None)
+            if point is not None and again is not None:
+                assert point.link == again.link
+                np.testing.assert_array_equal(point.point_m, again.point_m)
             truth = run.truth_at(time_s, ["probe_px_m", "probe_py_m", "probe_pz_m"]) - offset
             found.append((links[0], line.distance_to(truth), point, truth))
     return found
@@ -263,3 +274,20 @@ def test_a_line_that_passes_beside_its_link_is_put_on_the_link_s_nearest_surface
             assert point.link == "R_ELBOW_P_S" and not point.on_subtree
             assert line.distance_to(point.point_m) < gap_m + 0.01
             assert float(point.normal @ direction) < 0.0  # the side the push enters
+
+
+def test_a_push_acts_where_its_line_first_enters_and_a_pull_where_it_last_leaves():
+    direction = np.array([1.0, 0.0, 0.0])
+    # Entering at 0.1 and 0.3 (normals against the line), leaving at 0.2 and 0.4.
+    normals = np.array([[-1.0, 0, 0], [1.0, 0, 0], [-1.0, 0, 0], [1.0, 0, 0]])
+    distances = np.array([0.3, 0.4, 0.1, 0.2])
+    assert pick_crossing(normals, distances, direction, "push") == 2
+    assert pick_crossing(normals, distances, direction, "pull") == 1
+    # Through an edge, two triangles at one distance: the first listed for a push, the last
+    # for a pull.
+    edge = np.array([0.1, 0.1, 0.5, 0.5])
+    tilted = np.array([[-1.0, 0.1, 0], [-1.0, -0.1, 0], [1.0, 0.1, 0], [1.0, -0.1, 0]])
+    assert pick_crossing(tilted, edge, direction, "push") == 0
+    assert pick_crossing(tilted, edge, direction, "pull") == 3
+    assert pick_crossing(normals[[1, 3]], distances[[1, 3]], direction, "push") is None
+    assert pick_crossing(normals[[0, 2]], distances[[0, 2]], direction, "pull") is None

@@ -121,3 +121,20 @@ def test_a_urdf_that_is_not_one_tree_is_named(tmp_path, old, new, message):
     urdf.write_text(text.replace(old, new, 1))
     with pytest.raises(RobotModelError, match=message):
         load_robot_model(jvrc1_description().model_copy(update={"urdf": urdf}))
+
+
+def test_the_carrying_columns_mask_the_model_jacobian_into_each_body_s_own(jvrc):
+    """Against Pinocchio: ``data.J`` times a body's row is its joint's Jacobian (world axes)."""
+    model, data = jvrc.pinocchio, jvrc.create_data()
+    rng = np.random.default_rng(3)
+    q = pin.randomConfiguration(model, -np.ones(model.nq), np.ones(model.nq))
+    q[3:7] = pin.Quaternion(*rng.normal(size=4)).normalized().coeffs()
+    pin.computeJointJacobians(model, data, q)
+    table = jvrc.carrying_columns()
+    assert table.shape == (model.njoints, model.nv)
+    for joint in range(1, model.njoints):
+        own = pin.getJointJacobian(model, data, joint, pin.ReferenceFrame.WORLD)
+        np.testing.assert_allclose(data.J * table[joint], own, atol=1e-12)
+    assert not table[0].any()  # the universe moves with nothing
+    frame = jvrc.frame_id("R_ELBOW_P_S")
+    assert jvrc.parent_joint(frame) == model.frames[frame].parentJoint

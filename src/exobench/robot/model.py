@@ -78,6 +78,10 @@ class RobotModel:
     joint_names: tuple[str, ...] = field(default=())
     # `frame_id`'s answers: the estimators ask for a dozen frames on every reading.
     _frame_ids: dict[str, int] = field(default_factory=dict, init=False, repr=False, compare=False)
+    _carrying: FloatArray | None = field(default=None, init=False, repr=False, compare=False)
+    _parent_joints: tuple[int, ...] | None = field(
+        default=None, init=False, repr=False, compare=False
+    )
 
     @property
     def urdf_path(self) -> Path:
@@ -191,6 +195,35 @@ class RobotModel:
             )
         self._frame_ids[asked] = int(self.pinocchio.getFrameId(name))
         return self._frame_ids[asked]
+
+    def carrying_columns(self) -> FloatArray:
+        """(njoints x nv) which velocity coordinates move each Pinocchio joint's body.
+
+        Row ``j`` holds 1 for the coordinates of the joints from the base to ``j`` (its
+        supports), 0 for the others: the body's Jacobian in world axes is the model's
+        (``data.J``) times row ``j``, column-wise. Made once; the estimators use it every
+        reading.
+        """
+        if self._carrying is None:
+            model = self.pinocchio
+            table = np.zeros((model.njoints, model.nv))
+            for joint in range(model.njoints):
+                for j in model.supports[joint]:
+                    if j > 0:
+                        v = model.joints[j].idx_v
+                        table[joint, v : v + model.joints[j].nv] = 1.0
+            table.setflags(write=False)
+            object.__setattr__(self, "_carrying", table)
+        assert self._carrying is not None
+        return self._carrying
+
+    def parent_joint(self, frame: int) -> int:
+        """The Pinocchio joint that carries frame ``frame`` (by its id)."""
+        if self._parent_joints is None:
+            joints = tuple(int(f.parentJoint) for f in self.pinocchio.frames)
+            object.__setattr__(self, "_parent_joints", joints)
+        assert self._parent_joints is not None
+        return self._parent_joints[frame]
 
     def joint_position_limits(self) -> tuple[FloatArray, FloatArray]:
         """Lower and upper joint position limits [rad], in joint order."""

@@ -242,6 +242,7 @@ class ContactEstimator:
                 candidate,
                 self.config.kind,
                 subtree=candidate is lines[0],
+                kinematics=False,  # the lines' pass placed the bodies at this q
             )
             if found is not None and not found.on_subtree:
                 line, point = candidate, found

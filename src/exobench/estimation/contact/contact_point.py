@@ -188,14 +188,63 @@ def mesh_crossings(
 def pick_crossing(
     normals: FloatArray, distances: FloatArray, direction: FloatArray, kind: ContactKind
 ) -> int | None:
-    """The crossing a contact of ``kind`` acts at (None: no crossing on that side)."""
+    """The crossing a contact of ``kind`` acts at (None: no crossing on that side).
+
+    A push acts where its line first enters the surface (the nearest crossing whose normal
+    faces the force), a pull where it last leaves it; of crossings at the same distance (a line
+    through an edge) the first listed for a push, the last for a pull.
+    """
     facing = normals @ direction
-    order = np.argsort(distances)
+    side = np.flatnonzero(facing < 0.0 if kind == "push" else facing > 0.0)
+    if not side.size:
+        return None
+    along = distances[side]
     if kind == "push":
-        chosen = [k for k in order if facing[k] < 0.0]
-        return int(chosen[0]) if chosen else None
-    chosen = [k for k in order if facing[k] > 0.0]
-    return int(chosen[-1]) if chosen else None
+        return int(side[np.argmin(along)])
+    return int(side[side.size - 1 - np.argmax(along[::-1])])
+
+
+def _crossings_on(
+    meshes: LinkMeshes, data: pin.Data, joints: list[int], start: FloatArray, direction: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray, NDArray[np.int_]]:
+    """Where the ray crosses the meshes of ``joints``' bodies.
+
+    Each mesh is crossed in its joint's frame, where its triangles are kept.
+
+    Returns:
+        The crossings' points and outward normals (world axes) [m, -], their distances along
+        the ray [m] and the joint whose body each is on.
+    """
+    points: list[FloatArray] = []
+    normals: list[FloatArray] = []
+    distances: list[FloatArray] = []
+    owners: list[NDArray[np.int_]] = []
+    for carrier in joints:
+        mesh = meshes.joint_triangles(carrier)
+        if mesh is None:
+            continue
+        placement = data.oMi[carrier]
+        rotation = placement.rotation
+        hits, _, faces, along = mesh_crossings(
+            mesh, placement.actInv(start), rotation.T @ direction
+        )
+        if not along.size:
+            continue
+        points.append(hits @ rotation.T + placement.translation)
+        normals.append(faces @ rotation.T)
+        distances.append(along)
+        owners.append(np.full(along.size, carrier))
+    if not points:
+        empty = np.zeros((0, 3))
+        return empty, empty, np.zeros(0), np.zeros(0, dtype=int)
+    if len(points) == 1:
+        return points[0], normals[0], distances[0], owners[0]
+    return (
+        np.concatenate(points),
+        np.concatenate(normals),
+        np.concatenate(distances),
+        np.concatenate(owners),
+    )
 
 
 def locate_contact_point(
@@ -205,6 +254,7 @@ def locate_contact_point(
     line: LineOfAction,
     kind: ContactKind = "push",
     subtree: bool = True,
+    kinematics: bool = True,
 ) -> ContactPoint | None:
     """The contact point of a line of action on its link's surface (or its subtree's).
 
@@ -215,42 +265,32 @@ def locate_contact_point(
         line: The line of action (world axes).
         kind: ``push`` (the force enters the surface there) or ``pull`` (it leaves it).
         subtree: Try the subtree's meshes where the line misses the link's own.
+        kinematics: Place the bodies at ``q`` first; False where ``data`` holds them at ``q``
+            already (`compute_lines_of_action` on the same data and configuration).
 
     Returns:
         The point, or None when the line misses the link (and its subtree).
     """
     robot = meshes.robot
     model = robot.pinocchio
-    pin.forwardKinematics(model, data, q)
-    joint = int(model.frames[robot.frame_id(line.link)].parentJoint)
+    if kinematics:
+        pin.forwardKinematics(model, data, q)
+    joint = robot.parent_joint(robot.frame_id(line.link))
     start = line.point_m - RAY_REACH_M * line.direction
-    # The link's own mesh first, then those of its subtree (each crossed in its joint's frame,
-    # where its triangles' search tree is built once).
-    searched = [([joint], False)]
-    if subtree:
-        searched.append((list(model.subtrees[joint])[1:], True))
-    for joints, on_subtree in searched:
-        points: list[FloatArray] = []
-        normals: list[FloatArray] = []
-        distances: list[float] = []
-        owners: list[int] = []
-        for carrier in joints:
-            mesh = meshes.joint_triangles(int(carrier))
-            if mesh is None:
-                continue
-            placement = data.oMi[int(carrier)]
-            local = placement.rotation.T @ line.direction
-            hits, _, faces, along = mesh_crossings(mesh, placement.actInv(start), local)
-            points.extend(placement.act(p) for p in hits)
-            normals.extend(placement.rotation @ n for n in faces)
-            distances.extend(along)
-            owners.extend([int(carrier)] * len(hits))
-        if not points:
+    # The link's own mesh first, then those of its subtree.
+    for on_subtree in (False, True):
+        if on_subtree and not subtree:
+            break
+        joints = [int(j) for j in model.subtrees[joint]][1:] if on_subtree else [joint]
+        points, normals, distances, owners = _crossings_on(
+            meshes, data, joints, start, line.direction
+        )
+        if not distances.size:
             continue
-        k = pick_crossing(np.array(normals), np.array(distances), line.direction, kind)
+        k = pick_crossing(normals, distances, line.direction, kind)
         if k is not None:
-            link = line.link if not on_subtree else meshes.link_of(owners[k])
-            return ContactPoint(link, np.asarray(points[k]), np.asarray(normals[k]), on_subtree)
+            link = line.link if not on_subtree else meshes.link_of(int(owners[k]))
+            return ContactPoint(link, points[k].copy(), normals[k].copy(), on_subtree)
     return None
 
 

@@ -354,3 +354,37 @@ def test_the_untouched_lift_leaves_no_residual_once_drives_and_base_acceleration
         assert largest_base_force < 0.7
     else:
         assert largest_base_force > 0.85
+
+
+def test_a_sweep_draws_only_pushes_a_probe_can_reach(jvrc):
+    """Every push's line reaches its point from outside, through no body (a third of the raw
+    draws on JVRC-1 would pass through a neighbour first: the waist's yaw link, the hips')."""
+    import numpy as np
+    import pinocchio as pin
+
+    from exobench.estimation.contact.contact_point import LinkMeshes
+    from exobench.experiments.contact_run import start_configuration
+    from exobench.experiments.contact_sweep import (
+        ContactSweepConfig,
+        approach_is_clear,
+        random_pushes,
+    )
+
+    meshes = LinkMeshes(jvrc)
+    config = ContactSweepConfig(count=40)
+    q = start_configuration(config.scenario, jvrc)
+    data = jvrc.create_data()
+    pin.framesForwardKinematics(jvrc.pinocchio, data, q)
+    cases = random_pushes(jvrc, meshes, config, q)
+    assert random_pushes(jvrc, meshes, config, q) == cases  # from the seed
+    links = set()
+    for (probe,) in cases:
+        placement = data.oMf[jvrc.frame_id(probe.link)]
+        point = placement.act(np.array(probe.point_in_link_m))
+        direction = placement.rotation @ np.array(probe.direction)
+        assert approach_is_clear(meshes, data, point, direction), probe.link
+        links.add(probe.link)
+    assert len(links) > 10
+    # A point inside the pelvis is reached by no probe.
+    pelvis = data.oMi[1].translation
+    assert not approach_is_clear(meshes, data, pelvis, np.array([1.0, 0.0, 0.0]))

@@ -191,6 +191,17 @@ def _lifting(start_s: float) -> Callable[[RobotModel], FixedPlan]:
     return plan
 
 
+def _plan(config: ContactScenarioConfig) -> Callable[[RobotModel], FixedPlan]:
+    """The scenario's plan of motion (`ContactScenarioConfig.motion`)."""
+    plans = {"stand": _standing, "lift": _lifting(config.lift_start_s), "bent": _bent}
+    return plans[config.motion]
+
+
+def start_configuration(config: ContactScenarioConfig, robot: RobotModel) -> FloatArray:
+    """Where the scenario's robot starts (the standing or the bent posture) [Pinocchio q]."""
+    return np.asarray(_plan(config)(robot).initial_q, dtype=float)
+
+
 def _monitored_run(
     config: ContactScenarioConfig,
     believed: RobotModel,
@@ -202,11 +213,8 @@ def _monitored_run(
     label: str,
     worn: bool,
 ) -> tuple[Any, ContactMonitor]:
-    plans = {"stand": _standing, "lift": _lifting(config.lift_start_s), "bent": _bent}
     device = config.device if worn else None
-    base = Scenario.assemble(
-        config.robot, config.sim, 0.0, device, duration_s, plans[config.motion]
-    )
+    base = Scenario.assemble(config.robot, config.sim, 0.0, device, duration_s, _plan(config))
     devices = (*base.devices, *(ContactProbe(base.robot, probe) for probe in probes))
     scenario = Scenario(base.robot, base.sim, base.plan, duration_s, devices)
     # The estimator knows the robot as the controller does (the model error off the world's),

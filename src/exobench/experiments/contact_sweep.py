@@ -3,12 +3,16 @@
 Each contact is a push into a random point of a random link's surface (a point drawn on the
 link's visual mesh, uniformly by area), within 30° of the surface's inward normal (a friction
 cone, the direction held in the link's frame), of a random strength, on the standing robot or
-during the lift. With ``contacts_at_once`` above one, each case is that many pushes on different
-limbs (the torso counts as one), arriving ``stagger_s`` apart and held together. The link
-search's thresholds come from one contact-free run (of the same motion); every case is then an
-`exobench contact` scenario of its own, and each contact's figures against the truth are
-collected: the share of the contact time the link is right, the point's and the force's
-errors, the detection's latency.
+during the lift. Only pushes a probe could give are drawn: the line the probe comes along
+must reach the point from outside the robot, crossing no link's mesh on its way (the link's
+own included) in the scenario's start posture; the small links the pelvis and the trunk
+enclose (the waist's yaw link, the hips' first) are pushed where they show. With
+``contacts_at_once`` above one, each case is that many pushes on different limbs (the torso
+counts as one), arriving ``stagger_s`` apart and held together. The link search's thresholds
+come from one contact-free run (of the same motion); every case is then an `exobench contact`
+scenario of its own, and each contact's figures against the truth are collected: the share of
+the contact time the link is right, the point's and the force's errors, the detection's
+latency.
 """
 
 from __future__ import annotations
@@ -18,14 +22,16 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pinocchio as pin
 import trimesh
+from numpy.typing import NDArray
 from pydantic import Field, model_validator
 
 from exobench.devices.contact_probe import ContactProbeConfig, held_profile
 from exobench.errors import InvalidParameterError
 from exobench.estimation.contact.contact_detector import ContactDetectorConfig
 from exobench.estimation.contact.contact_estimator import ContactEstimatorConfig
-from exobench.estimation.contact.contact_point import LinkMeshes
+from exobench.estimation.contact.contact_point import LinkMeshes, ray_is_blocked
 from exobench.estimation.contact.multi_contact import candidate_links, limb_of_links
 from exobench.estimation.contact.surface_samples import tangent_basis
 from exobench.experiments.contact_run import (
@@ -33,11 +39,14 @@ from exobench.experiments.contact_run import (
     contact_thresholds,
     probed_figures,
     probed_run,
+    start_configuration,
 )
 from exobench.experiments.progress import progress_bar
 from exobench.io.config_file import MAX_SEED, StrictConfig
 from exobench.io.run_directory import run_directory, write_json, write_resolved_config
 from exobench.robot.model import RobotModel
+
+FloatArray = NDArray[np.float64]
 
 CONTACT_FIGURES = ("force_error_N", "link_accuracy", "point_error_median_m")
 """Each contact's own figures in the table."""
@@ -79,29 +88,61 @@ class ContactSweepConfig(StrictConfig):
         return self
 
 
-def _random_push(
-    robot: RobotModel, meshes: LinkMeshes, link: str, config: ContactSweepConfig, rng: Any
-) -> tuple[tuple[float, float, float], tuple[float, float, float], float]:
-    """A random push on ``link``: a point of its surface, a direction and a strength.
+DRAWS_PER_LINK = 200
+"""Points drawn on a link before it counts as out of a probe's reach."""
 
-    The point and the direction (in the cone about the surface's inward normal) are in the
-    link's frame.
+
+def approach_is_clear(
+    meshes: LinkMeshes, data: pin.Data, point_m: FloatArray, direction: FloatArray
+) -> bool:
+    """Whether a probe pushing along ``direction`` reaches ``point_m`` from outside the robot.
+
+    The line back from the point, against the push, crosses no body's mesh (``data``'s
+    placements, world axes) beyond `CLEARANCE_M` (the point's own surface).
+    """
+    joints = list(range(1, meshes.robot.pinocchio.njoints))
+    return not ray_is_blocked(meshes, data, joints, point_m, -direction)
+
+
+def _random_push(
+    robot: RobotModel,
+    meshes: LinkMeshes,
+    data: pin.Data,
+    link: str,
+    config: ContactSweepConfig,
+    rng: Any,
+) -> tuple[tuple[float, float, float], tuple[float, float, float], float] | None:
+    """A random push on ``link`` that a probe can give.
+
+    A point of its surface, a direction and a strength; None where no point of
+    `DRAWS_PER_LINK` was in reach. The point and the direction (in the cone about the
+    surface's inward normal) are in the link's frame; ``data`` places the bodies in the
+    posture the reach is judged in.
     """
     frame = robot.pinocchio.frames[robot.frame_id(link)]
-    mesh = meshes.joint_mesh(int(frame.parentJoint))
+    joint = int(frame.parentJoint)
+    mesh = meshes.joint_mesh(joint)
     assert mesh is not None
-    points, faces = trimesh.sample.sample_surface(mesh, 1, seed=int(rng.integers(2**31)))
-    inward = -np.asarray(mesh.face_normals[faces[0]], dtype=float)
-    # Uniform over the cone's solid angle about the inward normal.
-    tilt = math.acos(1.0 - float(rng.uniform()) * (1.0 - math.cos(math.radians(config.cone_deg))))
-    turn = float(rng.uniform(0.0, 2.0 * math.pi))
-    u, w = tangent_basis(inward)
-    local = math.cos(tilt) * inward + math.sin(tilt) * (math.cos(turn) * u + math.sin(turn) * w)
-    # The mesh is in the joint's frame; the probe's point and direction in the link's.
-    point = frame.placement.actInv(points[0])
-    direction = frame.placement.rotation.T @ local
-    force = float(rng.uniform(config.force_min_N, config.force_max_N))
-    return _triple(point), _triple(direction), force
+    placement = data.oMi[joint]
+    for _ in range(DRAWS_PER_LINK):
+        points, faces = trimesh.sample.sample_surface(mesh, 1, seed=int(rng.integers(2**31)))
+        inward = -np.asarray(mesh.face_normals[faces[0]], dtype=float)
+        # Uniform over the cone's solid angle about the inward normal.
+        cosine = 1.0 - float(rng.uniform()) * (1.0 - math.cos(math.radians(config.cone_deg)))
+        tilt = math.acos(cosine)
+        turn = float(rng.uniform(0.0, 2.0 * math.pi))
+        u, w = tangent_basis(inward)
+        local = math.cos(tilt) * inward + math.sin(tilt) * (math.cos(turn) * u + math.sin(turn) * w)
+        force = float(rng.uniform(config.force_min_N, config.force_max_N))
+        if not approach_is_clear(
+            meshes, data, placement.act(points[0]), placement.rotation @ local
+        ):
+            continue
+        # The mesh is in the joint's frame; the probe's point and direction in the link's.
+        point = frame.placement.actInv(points[0])
+        direction = frame.placement.rotation.T @ local
+        return _triple(point), _triple(direction), force
+    return None
 
 
 def _triple(v: Any) -> tuple[float, float, float]:
@@ -109,29 +150,48 @@ def _triple(v: Any) -> tuple[float, float, float]:
 
 
 def random_pushes(
-    robot: RobotModel, meshes: LinkMeshes, config: ContactSweepConfig
+    robot: RobotModel, meshes: LinkMeshes, config: ContactSweepConfig, q: FloatArray | None = None
 ) -> list[tuple[ContactProbeConfig, ...]]:
-    """The sweep's cases: ``contacts_at_once`` probes each, on different limbs, from the seed."""
+    """The sweep's cases: ``contacts_at_once`` probes each, on different limbs, from the seed.
+
+    Args:
+        robot: The robot.
+        meshes: Its link meshes.
+        config: The sweep.
+        q: The posture a probe's reach is judged in (None: the scenario's start).
+
+    Raises:
+        InvalidParameterError: If the robot has fewer limbs within a probe's reach than
+            ``contacts_at_once``.
+    """
     rng = np.random.default_rng(config.seed)
+    data = robot.create_data()
+    start = start_configuration(config.scenario, robot) if q is None else q
+    pin.forwardKinematics(robot.pinocchio, data, start)
     links = candidate_links(robot, meshes)
     limb_of = limb_of_links(robot, links)
     n = config.contacts_at_once
-    if len(set(limb_of.values())) < n:
-        raise InvalidParameterError(
-            f"contacts_at_once {n}: the robot has {len(set(limb_of.values()))} limbs to push"
-        )
     hold_end = 1.0 + (n - 1) * config.stagger_s + 1.0
     cases = []
     for _ in range(config.count):
-        chosen: list[str] = []
+        chosen: list[tuple[str, tuple[Any, ...]]] = []
         while len(chosen) < n:
+            if len({limb_of[link] for link in links}) < n:
+                raise InvalidParameterError(
+                    f"contacts_at_once {n}: the robot has "
+                    f"{len({limb_of[link] for link in links})} limbs a probe can push"
+                )
             link = links[int(rng.integers(len(links)))]
-            if all(limb_of[link] != limb_of[c] for c in chosen):
-                chosen.append(link)
+            if any(limb_of[link] == limb_of[c] for c, _ in chosen):
+                continue
+            push = _random_push(robot, meshes, data, link, config, rng)
+            if push is None:  # no point of it a probe reaches: not drawn again
+                links = [k for k in links if k != link]
+                continue
+            chosen.append((link, push))
         probes = []
-        for k, link in enumerate(chosen):
-            point, direction, force = _random_push(robot, meshes, link, config, rng)
-            start = 1.0 + k * config.stagger_s
+        for k, (link, (point, direction, force)) in enumerate(chosen):
+            start_s = 1.0 + k * config.stagger_s
             probes.append(
                 ContactProbeConfig(
                     name="probe" if n == 1 else f"probe{k + 1}",
@@ -139,7 +199,7 @@ def random_pushes(
                     point_in_link_m=point,
                     direction=direction,
                     direction_in="link",
-                    profile=held_profile(start, hold_end, force),
+                    profile=held_profile(start_s, hold_end, force),
                 )
             )
         cases.append(tuple(probes))
@@ -170,7 +230,7 @@ def run_contact_sweep(
             scenario, show_progress, check_probes=False
         )
         meshes = LinkMeshes(robot)
-        cases = random_pushes(robot, meshes, config)
+        cases = random_pushes(robot, meshes, config, start_configuration(scenario, robot))
         rows: list[dict[str, Any]] = []
         with progress_bar("cases", len(cases), show_progress) as advance:
             for probes in cases:

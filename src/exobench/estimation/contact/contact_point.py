@@ -144,17 +144,24 @@ class MeshTriangles:
     Attributes:
         vertices: ``(T, 3, 3)`` each triangle's vertices [m].
         normals: ``(T, 3)`` each triangle's outward unit normal [-].
+        centre: The centre of a sphere that holds the mesh (its box's) [m].
+        radius: That sphere's radius [m].
     """
 
     vertices: FloatArray
     normals: FloatArray
+    centre: FloatArray
+    radius: float
 
     @staticmethod
     def of(mesh: trimesh.Trimesh) -> MeshTriangles:
         """The triangles of ``mesh``."""
+        vertices = np.ascontiguousarray(mesh.triangles, dtype=float)
+        corners = vertices.reshape(-1, 3)
+        centre = 0.5 * (corners.min(axis=0) + corners.max(axis=0))
+        radius = float(np.sqrt(((corners - centre) ** 2).sum(axis=1).max()))
         return MeshTriangles(
-            np.ascontiguousarray(mesh.triangles, dtype=float),
-            np.ascontiguousarray(mesh.face_normals, dtype=float),
+            vertices, np.ascontiguousarray(mesh.face_normals, dtype=float), centre, radius
         )
 
 
@@ -204,12 +211,19 @@ def pick_crossing(
     return int(side[side.size - 1 - np.argmax(along[::-1])])
 
 
-def _crossings_on(
+def body_crossings(
     meshes: LinkMeshes, data: pin.Data, joints: list[int], start: FloatArray, direction: FloatArray
 ) -> tuple[FloatArray, FloatArray, FloatArray, NDArray[np.int_]]:
-    """Where the ray crosses the meshes of ``joints``' bodies.
+    """Where a ray crosses the meshes of ``joints``' bodies, placed as ``data`` holds them.
 
     Each mesh is crossed in its joint's frame, where its triangles are kept.
+
+    Args:
+        meshes: The robot's link meshes.
+        data: The model's data, its joints placed (``oMi``).
+        joints: The bodies' joints (Pinocchio indices; those without a mesh are passed over).
+        start: The ray's origin, world [m].
+        direction: Its unit direction, world [-].
 
     Returns:
         The crossings' points and outward normals (world axes) [m, -], their distances along
@@ -247,6 +261,48 @@ def _crossings_on(
     )
 
 
+CLEARANCE_M = 1e-3
+"""How far from its origin a ray's crossing must be to block it [m]: the origin's own surface
+is nearer."""
+
+
+def ray_is_blocked(
+    meshes: LinkMeshes,
+    data: pin.Data,
+    joints: list[int],
+    start: FloatArray,
+    direction: FloatArray,
+    clearance_m: float = CLEARANCE_M,
+) -> bool:
+    """Whether a ray from ``start`` crosses the mesh of any of ``joints``' bodies.
+
+    Crossings nearer than ``clearance_m`` do not count (the surface the ray starts on). Only
+    the meshes whose bounding spheres the ray passes through are crossed.
+
+    Args:
+        meshes: The robot's link meshes.
+        data: The model's data, its joints placed (``oMi``).
+        joints: The bodies' joints (Pinocchio indices; those without a mesh are passed over).
+        start: The ray's origin, world [m].
+        direction: Its unit direction, world [-].
+        clearance_m: The nearest a crossing counts [m].
+    """
+    for joint in joints:
+        mesh = meshes.joint_triangles(joint)
+        if mesh is None:
+            continue
+        placement = data.oMi[joint]
+        offset = placement.act(mesh.centre) - start
+        along = float(offset @ direction)
+        if along < -mesh.radius or float(offset @ offset) - along * along > mesh.radius**2:
+            continue
+        rotation = placement.rotation
+        _, _, _, distances = mesh_crossings(mesh, placement.actInv(start), rotation.T @ direction)
+        if np.any(distances > clearance_m):
+            return True
+    return False
+
+
 def locate_contact_point(
     meshes: LinkMeshes,
     data: pin.Data,
@@ -282,7 +338,7 @@ def locate_contact_point(
         if on_subtree and not subtree:
             break
         joints = [int(j) for j in model.subtrees[joint]][1:] if on_subtree else [joint]
-        points, normals, distances, owners = _crossings_on(
+        points, normals, distances, owners = body_crossings(
             meshes, data, joints, start, line.direction
         )
         if not distances.size:

@@ -200,11 +200,13 @@ def test_the_lines_of_several_links_are_each_links_own(jvrc):
 @pytest.mark.parametrize(
     ("link", "force_N", "point", "direction"),
     [
-        # Two pushes of the seeded sweep (`exobench contact-sweep`, cases 39 and 35) that the
-        # depth-first search alone placed on the link above: 8 N on the wrist yaw's small link
-        # (placed on the elbow yaw's) and 13 N on the hip roll's (on the pelvis, 7 cm off).
-        ("L_WRIST_Y_S", 8.27, (-0.0103, -0.0068, -0.0153), (0.7926, 0.5976, -0.1212)),
-        ("L_HIP_R_S", 13.0, (-0.0273, -0.0567, -0.0028), (0.3187, 0.9477, 0.0196)),
+        # Two pushes of the lifting sweep (`exobench contact-sweep`, cases 7 and 18), here
+        # standing: through the neck yaw's and the left shoulder pitch's axes, the search names
+        # the trunk, whose surface the line crosses too, behind the pushed link. (The sweep's
+        # earlier draws pushed the wrist yaw's link through the forearm and the hip roll's
+        # through the pelvis, which no probe can: the sweep now draws reachable pushes.)
+        ("NECK_Y_S", 22.06, (-0.0015, 0.0300, -0.0263), (0.0680, -0.9033, -0.4235)),
+        ("L_SHOULDER_P_S", 45.10, (-0.0080, 0.0553, 0.0083), (-0.3198, -0.9393, 0.1242)),
     ],
 )
 def test_a_push_on_a_link_whose_joint_it_hardly_loads_is_placed_on_that_link(
@@ -291,3 +293,42 @@ def test_a_push_acts_where_its_line_first_enters_and_a_pull_where_it_last_leaves
     assert pick_crossing(tilted, edge, direction, "pull") == 3
     assert pick_crossing(normals[[1, 3]], distances[[1, 3]], direction, "push") is None
     assert pick_crossing(normals[[0, 2]], distances[[0, 2]], direction, "pull") is None
+
+
+def test_a_push_is_put_on_the_link_its_line_reaches_first_not_one_behind_it(jvrc, meshes):
+    """Analytic: a push down on top of the neck, whose line goes on into the trunk. Where the
+    two links explain the residual about alike (the neck's joints blind to it), the trunk's
+    crossing lies behind the neck's body, which a probe cannot reach: the neck's is taken."""
+    from exobench.estimation.contact.contact_estimator import _unhidden_point
+    from exobench.estimation.contact.contact_point import ray_is_blocked
+    from exobench.estimation.contact.line_of_action import LineOfAction
+
+    model, data = jvrc.pinocchio, jvrc.create_data()
+    q = solve_standing_posture(jvrc).q
+    pin.forwardKinematics(model, data, q)
+    neck = jvrc.parent_joint(jvrc.frame_id("NECK_Y_S"))
+    centre = data.oMi[neck].act(meshes.joint_triangles(neck).centre)
+    down = np.array([0.0, 0.0, -1.0])
+
+    def line(link, unexplained):
+        return LineOfAction(link, centre, down, 20.0 * down, np.zeros(3), unexplained)
+
+    trunk = locate_contact_point(meshes, data, q, line("WAIST_R_S", 1.0), "push")
+    on_neck = locate_contact_point(meshes, data, q, line("NECK_Y_S", 1.0), "push")
+    assert trunk is not None and on_neck is not None
+    assert on_neck.point_m[2] > trunk.point_m[2] + 0.02  # the neck's top is met first
+    trunk_joint = jvrc.parent_joint(jvrc.frame_id("WAIST_R_S"))
+    assert ray_is_blocked(meshes, data, [neck], trunk.point_m, -down)
+    assert not ray_is_blocked(meshes, data, [trunk_joint], on_neck.point_m, -down)
+    # The trunk explains a hair better, but its point is hidden: the neck's is taken.
+    lines = [line("WAIST_R_S", 1.0), line("NECK_Y_S", 1.2)]
+    chosen = _unhidden_point(meshes, data, q, lines, "push", 0.02, 3.0)
+    assert chosen is not None and chosen[1].link == "NECK_Y_S"
+    np.testing.assert_allclose(chosen[1].point_m, on_neck.point_m)
+    # A link that explains far worse does not take it; a pull leaves where it last leaves.
+    assert (
+        _unhidden_point(meshes, data, q, [lines[0], line("NECK_Y_S", 5.0)], "push", 0.02, 3.0)
+        is None
+    )
+    pulled = _unhidden_point(meshes, data, q, lines, "pull", 0.02, 3.0)
+    assert pulled is not None and pulled[1].link == "WAIST_R_S"

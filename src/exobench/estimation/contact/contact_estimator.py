@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 from numpy.typing import NDArray
 from pydantic import Field
 
@@ -26,6 +27,7 @@ from exobench.estimation.contact.contact_point import (
     LinkMeshes,
     locate_contact_point,
     nearest_contact_point,
+    ray_is_blocked,
 )
 from exobench.estimation.contact.joint_drives import JointDrives
 from exobench.estimation.contact.line_of_action import LineOfAction, compute_lines_of_action
@@ -60,6 +62,10 @@ class ContactEstimatorConfig(StrictConfig):
             location reads the residual averaged over this time since the contact began.
         max_contacts: Most contacts told apart at once (1: the line-of-action estimate of a
             single contact; more: the `MultiContactTracker`).
+        hidden_beyond_m: How far back along its line another candidate link's body hides a
+            single contact's point (a push cannot reach it there) [m].
+        alike_ratio: How many times the best line's unexplained residual another link's line
+            may leave and still take a contact whose point the best's hides [-].
         multi: The multi-contact tracker's settings (``max_contacts`` above one).
     """
 
@@ -72,6 +78,8 @@ class ContactEstimatorConfig(StrictConfig):
     location_smoothing_s: float = Field(default=0.1, ge=0.0, le=2.0)
     location_motion_rad: float = Field(default=0.01, ge=0.0)
     max_contacts: int = Field(default=1, ge=1, le=6)
+    hidden_beyond_m: float = Field(default=0.02, gt=0.0)
+    alike_ratio: float = Field(default=3.0, ge=1.0)
     multi: MultiContactConfig = MultiContactConfig()
 
 
@@ -123,6 +131,48 @@ class ContactEstimate:
         if self.point is not None:
             return self.point.link
         return self.links[0] if self.links else None
+
+
+def _unhidden_point(
+    meshes: LinkMeshes,
+    data: pin.Data,
+    q: FloatArray,
+    lines: list[LineOfAction],
+    kind: ContactKind,
+    hidden_beyond_m: float,
+    alike_ratio: float,
+) -> tuple[LineOfAction, ContactPoint] | None:
+    """The best line whose crossing of its own link no other candidate's body hides.
+
+    A push through a joint's axes loads none of them, and its link and the one above explain
+    the residual about alike (the neck's yaw link and the trunk, a shoulder's first link and
+    the trunk): the lines are one, each crossing its own link. A probe reaches the surface its
+    line enters first, so a push cannot be where the line has gone through another candidate's
+    body on its way (nor a pull where its line goes on through one). Of the lines that leave at
+    most ``alike_ratio`` times the best's unexplained residual, in their order (the least
+    first), the first whose point on its own link no other such line's link hides, farther
+    than ``hidden_beyond_m`` back along it (None: fewer than two such lines, every one's point
+    hidden, or none crossing its link). The margin spares the neighbours' meshes, which
+    overlap at a joint, and the ratio keeps a line a few degrees off that grazes a finger from
+    moving the contact onto the finger.
+
+    ``data`` holds the bodies at ``q`` already (`compute_lines_of_action`'s pass).
+    """
+    alike = [c for c in lines if c.unexplained <= alike_ratio * lines[0].unexplained + 1e-12]
+    if len(alike) < 2:
+        return None
+    joints = [meshes.robot.parent_joint(meshes.robot.frame_id(c.link)) for c in alike]
+    for k, candidate in enumerate(alike):
+        found = locate_contact_point(
+            meshes, data, q, candidate, kind, subtree=False, kinematics=False
+        )
+        if found is None:
+            continue
+        away = -candidate.direction if kind == "push" else candidate.direction
+        others = [j for i, j in enumerate(joints) if i != k and j != joints[k]]
+        if not ray_is_blocked(meshes, data, others, found.point_m, away, hidden_beyond_m):
+            return candidate, found
+    return None
 
 
 class ContactEstimator:
@@ -233,7 +283,18 @@ class ContactEstimator:
             key=lambda candidate: candidate.unexplained,
         )
         line, point = lines[0], None
-        for candidate in lines:
+        seen = _unhidden_point(
+            self.meshes,
+            self.data,
+            state.q,
+            lines,
+            self.config.kind,
+            self.config.hidden_beyond_m,
+            self.config.alike_ratio,
+        )
+        if seen is not None:
+            line, point = seen
+        for candidate in lines if point is None else ():
             # A subtree's point is taken for the best line only: the others try their own link.
             found = locate_contact_point(
                 self.meshes,

@@ -6,7 +6,8 @@ between it and the torso and no others, so each limb whose joints exceed their t
 carries a contact, on the link the depth-first search of METHOD.md 3.2 names or one next to it
 (a joint whose axis the force passes through is blind to it: the link may lie up to three below
 the most distal joint that sees it). What no limb explains is on the torso (the base's link, the
-waist's, or a limb's first link pushed through its joint's axes).
+waist's, or a limb's first link pushed through its joint's axes): one contact there or, where
+it still leaves the residual unexplained, another.
 
 For a set of hypotheses (a point on a link's surface each), the forces are the non-negative
 least squares over each contact's friction cone (its pyramid's edges), the rows whitened by
@@ -68,6 +69,15 @@ UNEXPLAINED_JOINT = 1.0
 
 TORSO_GAIN = 0.5
 """A torso contact stays when it leaves at most this share of the cost without it [-]."""
+
+
+def _torso_key(number: int) -> str:
+    """The slot of the torso's ``number``-th contact (1: ``waist``, 2: ``waist/2``, ...)."""
+    return TORSO_GROUP if number == 1 else f"{TORSO_GROUP}/{number}"
+
+
+def _is_torso(key: str) -> bool:
+    return key.split("/")[0] == TORSO_GROUP
 
 
 class MultiContactConfig(StrictConfig):
@@ -413,7 +423,7 @@ class MultiContactTracker:
         return fit
 
     def _search(self, residual: FloatArray, over: NDArray[np.bool_]) -> _Fit:
-        """Which limbs carry a contact, on which links; the torso's if one is left."""
+        """Which limbs carry a contact, on which links; the torso's where they leave some."""
         slots: dict[str, SurfaceHypothesis] = {}
         options: dict[str, list[int]] = {}
         for limb in self.limbs:
@@ -430,34 +440,50 @@ class MultiContactTracker:
             if start is not None:
                 slots[limb] = start
                 options[limb] = candidates
-        if TORSO_GROUP in self._slots:
-            slots[TORSO_GROUP] = self._slots[TORSO_GROUP]
-            options[TORSO_GROUP] = self._torso_candidates
+        for key in self._slots:
+            if _is_torso(key):
+                slots[key] = self._slots[key]
+                options[key] = self._torso_candidates
         slots = dict(list(slots.items())[: self.config.max_contacts])
         fit = self._choose(slots, options, residual)
-        if TORSO_GROUP in fit.slots or len(fit.slots) >= self.config.max_contacts:
-            return fit
-        left = residual - self._explained(fit)
-        unexplained = (
-            np.linalg.norm(left[:3]) > UNEXPLAINED_FORCE
-            or np.max(np.abs(left[6:])) > UNEXPLAINED_JOINT
-        )
-        if not unexplained:
-            return fit
-        start = next(
-            (s for j in self._torso_candidates if (s := self._screened(j, fit.slots, residual))),
-            None,
-        )
-        if start is None:
-            return fit
-        options[TORSO_GROUP] = self._torso_candidates
-        trial = self._choose({**fit.slots, TORSO_GROUP: start}, options, residual)
-        forces = trial.forces()
-        if (
-            trial.cost < TORSO_GAIN * fit.cost
-            and np.linalg.norm(forces[TORSO_GROUP]) > self.config.min_force_N
-        ):
-            return trial
+        # What the limbs' contacts leave is on the torso: the base's link, the waist's, or a
+        # limb's first links pushed through their joints' axes, which then see nothing (the
+        # hip roll's link beside the pelvis, the shoulder pitch's beside the trunk). Two such
+        # pushes are two torso contacts, each kept only where it halves the cost.
+        while len(fit.slots) < self.config.max_contacts:
+            left = residual - self._explained(fit)
+            unexplained = (
+                np.linalg.norm(left[:3]) > UNEXPLAINED_FORCE
+                or np.max(np.abs(left[6:])) > UNEXPLAINED_JOINT
+            )
+            if not unexplained:
+                break
+            start = next(
+                (
+                    s
+                    for j in self._torso_candidates
+                    if (s := self._screened(j, fit.slots, residual))
+                ),
+                None,
+            )
+            if start is None:
+                break
+            key = next(
+                k
+                for n in range(1, self.config.max_contacts + 1)
+                if (k := _torso_key(n)) not in fit.slots
+            )
+            trial = self._choose(
+                {**fit.slots, key: start}, {**options, key: self._torso_candidates}, residual
+            )
+            forces = trial.forces()
+            if not (
+                trial.cost < TORSO_GAIN * fit.cost
+                and np.linalg.norm(forces[key]) > self.config.min_force_N
+            ):
+                break
+            fit = trial
+            options[key] = self._torso_candidates
         return fit
 
     def _explained(self, fit: _Fit) -> FloatArray:
@@ -515,7 +541,7 @@ class MultiContactTracker:
                     np.asarray(placement.act(h.point)),
                     np.asarray(placement.rotation @ h.normal),
                     np.asarray(placement.rotation @ forces[limb]),
-                    limb,
+                    limb.split("/")[0],  # a second torso contact's slot is on the torso too
                 )
             )
         found.sort(key=lambda c: -float(np.linalg.norm(c.force_N)))

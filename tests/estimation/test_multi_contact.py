@@ -149,6 +149,36 @@ def test_the_tracker_takes_apart_up_to_three_pushes_on_different_limbs(
         assert np.linalg.norm(contact.force_N - data.oMi[joint].rotation @ force) < 1.0
 
 
+def test_two_pushes_no_limb_sees_are_two_torso_contacts(jvrc, meshes, links, standing):
+    """A push on the front of the trunk and one on the back of the pelvis load only the base's
+    and the waist's rows: no limb carries either, and one torso contact cannot explain both
+    (before the second torso slot, one was found, 10–25 N off). Two contacts there have one
+    unknown more (two forces, two points on surfaces: 10) than the rows they load (the base's
+    six and the waist's three): they are found on their links, their sum exactly, each within
+    a few centimetres and newtons."""
+    pushes = [("WAIST_R_S", [1.0, 0.0, 0.0], 20.0), ("PELVIS_S", [-1.0, 0.0, 0.0], 15.0)]
+    truth = [_push(jvrc, meshes, link, outward, strength) for link, outward, strength in pushes]
+    tau, data = _generalized(jvrc, standing, truth)
+    thresholds = np.full(jvrc.n_joints, 0.15)
+    limbs = [jvrc.joint_index(n) for n in jvrc.joint_names if not n.startswith("WAIST")]
+    assert np.all(np.abs(tau[6:][limbs]) < thresholds[limbs])
+    tracker = MultiContactTracker(jvrc, meshes, links, thresholds, "push")
+    for k in range(40):
+        found = tracker.step(0.005 * k, standing, tau)
+    assert len(found) == 2 and {c.limb for c in found} == {"waist"}
+    pin.forwardKinematics(jvrc.pinocchio, data, standing)
+    total = np.zeros(3)
+    for (joint, point, force), (link, _, _) in zip(truth, pushes, strict=True):
+        where = data.oMi[joint].act(point)
+        contact = min(found, key=lambda c: np.linalg.norm(c.point_m - where))
+        assert contact.link == link
+        # Measured: 30 mm and 3.0 N off each.
+        assert np.linalg.norm(contact.point_m - where) < 0.04
+        assert np.linalg.norm(contact.force_N - data.oMi[joint].rotation @ force) < 4.0
+        total += data.oMi[joint].rotation @ force
+    np.testing.assert_allclose(sum(c.force_N for c in found), total, atol=0.1)
+
+
 def test_no_residual_gives_no_contact_and_reset_forgets(jvrc, meshes, links, standing):
     tracker = MultiContactTracker(jvrc, meshes, links, np.full(jvrc.n_joints, 0.15))
     assert tracker.step(0.0, standing, np.zeros(jvrc.pinocchio.nv)) == ()

@@ -77,6 +77,7 @@ class SensorFallDetector:
         self._time_s = 0.0
         self._unloaded_since: float | None = None
         self._saturated_since = np.full(self.effort_limits_Nm.size, np.nan)
+        self._any_saturated = False
         self._limits_at_share = self.config.saturation_share * self.effort_limits_Nm
 
     @property
@@ -96,6 +97,7 @@ class SensorFallDetector:
         self._time_s = sensors.time_s
         self._unloaded_since = None
         self._saturated_since[:] = np.nan
+        self._any_saturated = False
         self.verdict = FallVerdict(False)
 
     def step(self, sensors: Sensors) -> FallVerdict:
@@ -113,12 +115,16 @@ class SensorFallDetector:
             u1 - dt * (g2 * u0 - g0 * u2),
             u2 - dt * (g0 * u1 - g1 * u0),
         ]
-        specific = [float(a) for a in sensors.accelerometer_m_s2]
-        norm = math.sqrt(specific[0] ** 2 + specific[1] ** 2 + specific[2] ** 2)
+        a0, a1, a2 = sensors.accelerometer_m_s2.tolist()
+        norm = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
         if 0.5 * G < norm < 1.5 * G:
             gain = min(c.attitude_gain_per_s * dt, 1.0)
-            up = [u + gain * (a / norm - u) for u, a in zip(up, specific, strict=True)]
-        self.up = _direction(np.array(up), self.up)
+            up = [
+                up[0] + gain * (a0 / norm - up[0]),
+                up[1] + gain * (a1 / norm - up[1]),
+                up[2] + gain * (a2 / norm - up[2]),
+            ]
+        self.up = _direction(up, self.up)
         if self.verdict.fell:
             return self.verdict
         if self.tilt_beyond_start_rad > c.max_tilt_rad:
@@ -137,8 +143,11 @@ class SensorFallDetector:
         at_limit = np.abs(sensors.joint_torques_Nm) >= self._limits_at_share
         since = self._saturated_since
         if not at_limit.any():
-            since.fill(np.nan)
+            if self._any_saturated:
+                since.fill(np.nan)
+                self._any_saturated = False
             return self.verdict
+        self._any_saturated = True
         since[~at_limit] = np.nan
         since[at_limit & np.isnan(since)] = t
         # A joint not at its limit holds NaN, which compares false.
@@ -152,7 +161,9 @@ class SensorFallDetector:
         self.verdict = FallVerdict(True, time_s, reason)
 
 
-def _direction(vector: NDArray[np.float64], fallback: NDArray[np.float64]) -> NDArray[np.float64]:
+def _direction(
+    vector: NDArray[np.float64] | list[float], fallback: NDArray[np.float64]
+) -> NDArray[np.float64]:
     x, y, z = (float(a) for a in vector)
     norm = math.sqrt(x * x + y * y + z * z)
     if not math.isfinite(norm) or norm == 0.0:

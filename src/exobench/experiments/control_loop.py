@@ -60,8 +60,10 @@ def run_control_loop(
     step_us: list[float] = []
     # As a real-time loop would: no collector pauses inside the control steps, and no OpenMP
     # thread team (pykdtree's) waking up for single-point queries, which costs milliseconds
-    # now and then on a busy machine.
-    gc.collect()
+    # now and then on a busy machine. The objects alive now are frozen, so the collector's
+    # passes during the loop walk only what the loop allocates; a full collection first
+    # (90 ms on an evaluation's heap, four loops a condition) is not needed for that: what is
+    # garbage now is collected after the loop.
     gc.freeze()
     start = time.perf_counter()
     try:

@@ -276,16 +276,9 @@ def ray_is_blocked(
 ) -> bool:
     """Whether a ray from ``start`` crosses the mesh of any of ``joints``' bodies.
 
-    Crossings nearer than ``clearance_m`` do not count (the surface the ray starts on). Only
-    the meshes whose bounding spheres the ray passes through are crossed.
-
-    Args:
-        meshes: The robot's link meshes.
-        data: The model's data, its joints placed (``oMi``).
-        joints: The bodies' joints (Pinocchio indices; those without a mesh are passed over).
-        start: The ray's origin, world [m].
-        direction: Its unit direction, world [-].
-        clearance_m: The nearest a crossing counts [m].
+    Crossings nearer than ``clearance_m`` [m] do not count (the surface the ray starts on).
+    Only the meshes whose bounding spheres the ray passes through are crossed. The other
+    arguments are `body_crossings`'.
     """
     for joint in joints:
         mesh = meshes.joint_triangles(joint)

@@ -10,9 +10,9 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-import matplotlib.image
 import mujoco
 import numpy as np
+from PIL import Image
 
 
 def shadow_map_size(width: int, height: int, largest: int) -> int:
@@ -53,7 +53,9 @@ def main(argv: list[str]) -> int:
     if image.max() == 0:
         print("rendered an all-black image", file=sys.stderr)
         return 1
-    matplotlib.image.imsave(out, image)
+    # Pillow directly, not matplotlib's ``imsave`` (which calls it): importing matplotlib and
+    # its PNG path cost a strip 0.35 s of the render process's 2 s, on a core the runs share.
+    Image.fromarray(image).save(out, format="PNG")
     return 0
 
 

@@ -4,6 +4,7 @@ import mujoco
 import numpy as np
 
 from exobench.evaluation.exact_replay import upper_body_inertia, upper_body_joints
+from exobench.robot.dynamics import mass_matrix
 from exobench.sim.config import JointDynamics, JointDynamicsConfig, SimConfig
 from exobench.sim.scene import build_scene
 from tests.mujoco_state import pin_to_mujoco, random_state
@@ -34,3 +35,16 @@ def test_upper_body_inertia_is_mujocos_mass_matrix_block(jvrc):
         mujoco.mj_forward(scene.model, data)
         mujoco.mj_fullM(scene.model, data, full)
         np.testing.assert_allclose(block, full[np.ix_(dofs, dofs)], atol=1e-9)
+
+
+def test_upper_body_inertia_is_the_block_of_the_whole_mass_matrix_bit_for_bit(jvrc):
+    rng = np.random.default_rng(3)
+    lower, upper_limits = jvrc.joint_position_limits()
+    angles = rng.uniform(lower, upper_limits, size=(5, jvrc.n_joints))
+    upper = upper_body_joints(jvrc)
+    armature = rng.uniform(0.0, 0.1, jvrc.n_joints)
+    rows = jvrc.base_dofs + np.flatnonzero(upper)
+    data = jvrc.create_data()
+    for block, a in zip(upper_body_inertia(jvrc, angles, upper, armature), angles, strict=True):
+        whole = mass_matrix(jvrc, data, jvrc.configuration(a))[np.ix_(rows, rows)]
+        np.testing.assert_array_equal(block, whole + np.diag(armature[upper]))

@@ -63,13 +63,14 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+import pinocchio as pin
 from scipy.signal import butter, filtfilt
 
 from exobench.control.servo import TrajectoryPlaybackController
 from exobench.experiments.scenario import FixedPlan, Scenario, ScenarioRun, run_scenario
 from exobench.experiments.sensor_table import sensor_columns
 from exobench.motion.trajectory import JointTrajectory
-from exobench.robot.dynamics import frame_placement, mass_matrix
+from exobench.robot.dynamics import frame_placement
 from exobench.robot.floating_base import configuration_with_foot_fixed
 from exobench.robot.model import RobotModel
 from exobench.sim.scene import servo_gains
@@ -124,11 +125,17 @@ def upper_body_inertia(
     Returns:
         (samples x n x n) the block of ``joints`` [kg·m²].
     """
-    data = robot.create_data()
+    model, data = robot.pinocchio, robot.create_data()
     rows = robot.base_dofs + np.flatnonzero(joints)
-    block = np.array(
-        [mass_matrix(robot, data, robot.configuration(a))[np.ix_(rows, rows)] for a in angles]
-    )
+    configurations = np.tile(robot.configuration(angles[0]), (len(angles), 1))
+    configurations[:, model.nq - robot.n_joints :] = angles
+    # CRBA fills the upper triangle only; the block of increasing rows keeps it there, and is
+    # mirrored as `mass_matrix` mirrors the whole (the same doubles, a fraction of the work).
+    index = np.ix_(rows, rows)
+    upper = np.empty((len(angles), rows.size, rows.size))
+    for k, q in enumerate(configurations):
+        upper[k] = pin.crba(model, data, q)[index]
+    block = np.triu(upper) + np.swapaxes(np.triu(upper, 1), 1, 2)
     return np.asarray(block + np.diag(armature[joints]), dtype=float)
 
 

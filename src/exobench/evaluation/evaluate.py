@@ -13,7 +13,7 @@ import yaml
 from exobench import __version__
 from exobench.errors import SimulationError
 from exobench.evaluation.condition_facts import ConditionFacts
-from exobench.evaluation.config import EvaluationConfig
+from exobench.evaluation.config import ConditionConfig, EvaluationConfig
 from exobench.evaluation.evaluation_summary import ConditionResult, EvaluationSummary
 from exobench.evaluation.indices import MOMENT_ARM_M, lumbar_indices
 from exobench.evaluation.metrics import ConditionTables, condition_metrics
@@ -31,27 +31,40 @@ def condition_robot(config: EvaluationConfig, load_kg: float) -> RobotModel:
     return config.robot.load(config.sim.fixed_base, load_kg / 2.0)
 
 
-def analyse(
-    folder: Path, config: EvaluationConfig, facts: dict[str, ConditionFacts]
-) -> EvaluationSummary:
-    """The summary of an evaluation from its condition folders and the facts of the runs."""
-    conditions: dict[str, ConditionResult] = {}
-    robot_name = ""
-    for condition in config.conditions:
-        robot = condition_robot(config, condition.load_kg)
-        robot_name = robot.description.name
-        tables = ConditionTables.read(folder / "conditions" / condition.name)
-        metrics = condition_metrics(robot, tables, facts[condition.name])
-        indices = lumbar_indices(robot, tables, metrics.phases_s) if metrics.assist else None
-        conditions[condition.name] = ConditionResult(facts[condition.name], metrics, indices)
+def analyse_condition(
+    config: EvaluationConfig, condition: ConditionConfig, folder: Path, facts: ConditionFacts
+) -> ConditionResult:
+    """Step 3's figures of one condition, from the tables of its ``folder`` as written."""
+    robot = condition_robot(config, condition.load_kg)
+    tables = ConditionTables.read(folder)
+    metrics = condition_metrics(robot, tables, facts)
+    indices = lumbar_indices(robot, tables, metrics.phases_s) if metrics.assist else None
+    return ConditionResult(facts, metrics, indices)
+
+
+def run_and_analyse_condition(
+    config: EvaluationConfig, condition: ConditionConfig, folder: Path, show_progress: bool
+) -> ConditionResult:
+    """`run_condition`, then `analyse_condition` on the tables it wrote, in one process.
+
+    A worker analyses its own condition: the figures come from the files, as
+    ``exobench report`` reads them, and the conditions' analyses run side by side instead of
+    one after the other once all have run (1 s of the demo's 13).
+    """
+    facts = run_condition(config, condition, folder, show_progress)
+    return analyse_condition(config, condition, folder, facts)
+
+
+def summarise(config: EvaluationConfig, results: dict[str, ConditionResult]) -> EvaluationSummary:
+    """The summary of an evaluation from its conditions' results (in the config's order)."""
     return EvaluationSummary(
         exobench_version=__version__,
-        robot=robot_name,
+        robot=config.robot.resolve().name,
         device=config.device.type,
         controller=config.controller.type,
         indices_label=INDICES_LABEL,
         moment_arm_m=MOMENT_ARM_M,
-        conditions=conditions,
+        conditions={c.name: results[c.name] for c in config.conditions},
     )
 
 
@@ -94,8 +107,8 @@ def run_conditions(
     *,
     workers: int | None = None,
     show_progress: bool = True,
-) -> dict[str, ConditionFacts]:
-    """Run every condition's protocol into ``folder/conditions``, in parallel where cores allow.
+) -> dict[str, ConditionResult]:
+    """Run and analyse every condition into ``folder/conditions``, in parallel where cores allow.
 
     The conditions are independent experiments (own loads, own noise streams spawned from the
     one seed), so running them in separate processes gives the tables of the sequential run,
@@ -108,12 +121,14 @@ def run_conditions(
         show_progress: Progress bars (sequential) or a line per finished condition (parallel).
 
     Returns:
-        Each condition's facts, in the config's order.
+        Each condition's result (`run_and_analyse_condition`), in the config's order.
     """
     count = condition_workers(config, workers)
     if count == 1:
         return {
-            c.name: run_condition(config, c, folder / "conditions" / c.name, show_progress)
+            c.name: run_and_analyse_condition(
+                config, c, folder / "conditions" / c.name, show_progress
+            )
             for c in config.conditions
         }
     start = time.perf_counter()
@@ -123,11 +138,13 @@ def run_conditions(
             file=sys.stderr,
             flush=True,
         )
-    done: dict[str, ConditionFacts] = {}
+    done: dict[str, ConditionResult] = {}
     pool = spawn_pool(count)
     try:
         futures = {
-            pool.submit(run_condition, config, c, folder / "conditions" / c.name, False): c.name
+            pool.submit(
+                run_and_analyse_condition, config, c, folder / "conditions" / c.name, False
+            ): c.name
             for c in config.conditions
         }
         # A worker that dies breaks the pool: its future raises, it is not waited for forever.
@@ -186,8 +203,8 @@ def run_evaluation(
     start = time.perf_counter()
     with run_directory(out, overwrite) as partial:
         write_resolved_config(partial / "config.yaml", config)
-        facts = run_conditions(config, partial, workers=workers, show_progress=show_progress)
-        summary = analyse(partial, config, facts).timed(time.perf_counter() - start)
+        results = run_conditions(config, partial, workers=workers, show_progress=show_progress)
+        summary = summarise(config, results).timed(time.perf_counter() - start)
         write_json(partial / "summary.json", summary.as_json())
         write_performance_indicators(partial, summary)
         if report:

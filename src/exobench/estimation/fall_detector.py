@@ -72,7 +72,7 @@ class SensorFallDetector:
         self.joint_names = joint_names
         self.config = config or FallDetectorConfig()
         self.verdict = FallVerdict(False)
-        self.up = np.array([0.0, 0.0, 1.0])
+        self._up = (0.0, 0.0, 1.0)
         self._start_tilt_rad = 0.0
         self._time_s = 0.0
         self._unloaded_since: float | None = None
@@ -81,9 +81,14 @@ class SensorFallDetector:
         self._limits_at_share = self.config.saturation_share * self.effort_limits_Nm
 
     @property
+    def up(self) -> NDArray[np.float64]:
+        """The estimated up direction (against gravity) in the IMU frame [-]."""
+        return np.array(self._up)
+
+    @property
     def tilt_rad(self) -> float:
         """The base's tilt from the vertical: its z axis against the estimated up [rad]."""
-        return math.acos(min(max(float(self.up[2]), -1.0), 1.0))
+        return math.acos(min(max(self._up[2], -1.0), 1.0))
 
     @property
     def tilt_beyond_start_rad(self) -> float:
@@ -92,7 +97,7 @@ class SensorFallDetector:
 
     def reset(self, sensors: Sensors) -> None:
         """Start from the current reading: its gravity direction gives the start's tilt."""
-        self.up = _direction(sensors.accelerometer_m_s2, self.up)
+        self._up = _direction(sensors.accelerometer_m_s2.tolist(), self._up)
         self._start_tilt_rad = self.tilt_rad
         self._time_s = sensors.time_s
         self._unloaded_since = None
@@ -108,7 +113,7 @@ class SensorFallDetector:
         self._time_s = t
         # Gravity is fixed in the world: in the rotating IMU frame it turns by −ω × up. On
         # 3-vectors, Python floats are faster than NumPy calls (this runs every control step).
-        u0, u1, u2 = self.up.tolist()
+        u0, u1, u2 = self._up
         g0, g1, g2 = sensors.gyro_rad_s.tolist()
         up = [
             u0 - dt * (g1 * u2 - g2 * u1),
@@ -124,7 +129,7 @@ class SensorFallDetector:
                 up[1] + gain * (a1 / norm - up[1]),
                 up[2] + gain * (a2 / norm - up[2]),
             ]
-        self.up = _direction(up, self.up)
+        self._up = _direction(up, self._up)
         if self.verdict.fell:
             return self.verdict
         if self.tilt_beyond_start_rad > c.max_tilt_rad:
@@ -162,10 +167,10 @@ class SensorFallDetector:
 
 
 def _direction(
-    vector: NDArray[np.float64] | list[float], fallback: NDArray[np.float64]
-) -> NDArray[np.float64]:
-    x, y, z = (float(a) for a in vector)
+    vector: list[float], fallback: tuple[float, float, float]
+) -> tuple[float, float, float]:
+    x, y, z = vector
     norm = math.sqrt(x * x + y * y + z * z)
     if not math.isfinite(norm) or norm == 0.0:
         return fallback
-    return np.array([x / norm, y / norm, z / norm])
+    return (x / norm, y / norm, z / norm)

@@ -13,7 +13,7 @@ A device's own kernel (`exobench.devices`) reuses `apply_servo` (`joint_servo`),
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
@@ -60,9 +60,10 @@ def record_truth_row(
     row[14:17] = cfrc_ext[plates[1], 3:]
 
 
-@dataclass(frozen=True)
-class PeriodArguments:
+class PeriodArguments(NamedTuple):
     """What a compiled control period needs of the plant, grouped as the kernels take it.
+
+    A named tuple, not a dataclass: one is built every control period, at a third of the cost.
 
     Attributes:
         data: The MuJoCo data (for a device's own views of it).

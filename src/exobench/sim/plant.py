@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 from numpy.typing import NDArray
@@ -22,6 +24,7 @@ from exobench.sim.sensor_noise import SensorNoise
 from exobench.sim.torque_sensing import MotorCurrentTorqueSensing
 
 FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
 
 
 def sagged_start(robot: RobotModel, q: FloatArray, kp: FloatArray) -> FloatArray:
@@ -35,6 +38,21 @@ def sagged_start(robot: RobotModel, q: FloatArray, kp: FloatArray) -> FloatArray
     sole = frame_placement(robot, robot.create_data(), q, anchor)
     sagged = robot.joint_positions(q) - torques / kp
     return configuration_with_foot_fixed(robot, sagged, anchor, sole)
+
+
+def _addresses(starts: list[int]) -> slice | IntArray:
+    """Sensor addresses as a slice where they are evenly spaced (its copy is the cheaper read).
+
+    MuJoCo lays a joint's position, velocity and torque sensors side by side, so each kind
+    lies every third value.
+    """
+    if len(starts) > 1:
+        step = starts[1] - starts[0]
+        if step > 0 and starts == list(range(starts[0], starts[-1] + 1, step)):
+            return slice(starts[0], starts[-1] + 1, step)
+    elif starts:
+        return slice(starts[0], starts[0] + 1)
+    return np.array(starts, dtype=np.int64)
 
 
 class MujocoPlant:
@@ -83,13 +101,13 @@ class MujocoPlant:
             scene.dof_index,
             scene.actuator_index,
         )
-        self._pos = np.array(
+        self._pos = _addresses(
             [scene.sensor_slice(f"{n}_pos").start for n in scene.robot.joint_names]
         )
-        self._vel = np.array(
+        self._vel = _addresses(
             [scene.sensor_slice(f"{n}_vel").start for n in scene.robot.joint_names]
         )
-        self._tau = np.array(
+        self._tau = _addresses(
             [scene.sensor_slice(f"{n}_torque").start for n in scene.robot.joint_names]
         )
         self._ft = {
@@ -233,21 +251,22 @@ class MujocoPlant:
         s = self.data.sensordata
         wrenches = {
             # MuJoCo's force/torque sensors report what the sole plate exerts on the foot;
-            # the ground reaction on the robot is its opposite.
-            side: Wrench(-np.array(s[force]), -np.array(s[torque]))
+            # the ground reaction on the robot is its opposite (a new array, not a view).
+            side: Wrench(-s[force], -s[torque])
             for side, (force, torque) in self._ft.items()
         }
         zero = np.zeros(3)
         gyro = self._imu.get("base_gyro")
         accel = self._imu.get("base_accelerometer")
+        # Each reading owns its arrays: copies of the sensor block, never views of it.
         clean = Sensors(
             time_s=float(self.data.time),
-            joint_positions_rad=np.array(s[self._pos]),
-            joint_velocities_rad_s=np.array(s[self._vel]),
-            joint_torques_Nm=np.array(s[self._tau]),
+            joint_positions_rad=s[self._pos].copy(),
+            joint_velocities_rad_s=s[self._vel].copy(),
+            joint_torques_Nm=s[self._tau].copy(),
             foot_wrenches=wrenches,
-            gyro_rad_s=np.array(s[gyro]) if gyro else zero,
-            accelerometer_m_s2=np.array(s[accel]) if accel else zero,
+            gyro_rad_s=s[gyro].copy() if gyro else zero,
+            accelerometer_m_s2=s[accel].copy() if accel else zero,
         )
         # The current's noise is measured with it, then offset and quantized by the ADC.
         return self.torque_sensing.apply(self.noise.apply(clean))
@@ -259,7 +278,7 @@ class MujocoPlant:
             SimulationError: If the state becomes non-finite.
         """
         targets = np.asarray(command.positions_rad, dtype=float)
-        if targets.shape != (self.scene.robot.n_joints,) or not np.all(np.isfinite(targets)):
+        if targets.shape != (self.scene.robot.n_joints,) or not np.isfinite(targets).all():
             raise SimulationError(
                 f"joint command must be {self.scene.robot.n_joints} finite angles, "
                 f"got shape {targets.shape}"
@@ -271,7 +290,8 @@ class MujocoPlant:
             self._python_period()
         # Bring sensors and derived quantities to the state reached, so that read() reports now.
         self._forward()
-        if not np.all(np.isfinite(self.data.qpos)):
+        # A non-finite coordinate makes the sum non-finite (one reduction, every period).
+        if not math.isfinite(self._state[0].sum()):
             said = last_warning()
             raise SimulationError(
                 f"the simulation diverged at t = {self.data.time:.3f} s"

@@ -166,6 +166,8 @@ def test_a_missing_provider_says_which_extra_installs_it(monkeypatch):
         raise importlib.metadata.PackageNotFoundError(name)
 
     monkeypatch.setattr(importlib.metadata, "distribution", not_installed)
+    # A description read earlier in this process is kept; this one must be read anew.
+    robot_description.cache_clear()
     with pytest.raises(OptionalDependencyError, match=r"exobench\[robots\]"):
         robot_description("talos")
     with pytest.raises(OptionalDependencyError, match="pip install some-robot-data"):

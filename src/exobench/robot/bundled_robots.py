@@ -7,6 +7,7 @@ Unitree G1 come with ``example-robot-data``, the ``robots`` extra.
 
 from __future__ import annotations
 
+import functools
 import importlib.metadata
 from pathlib import Path
 
@@ -67,8 +68,11 @@ def load_robot_description(path: Path) -> RobotDescription:
     return absolute_paths(description, folder)
 
 
+@functools.cache
 def robot_description(name: str) -> RobotDescription:
-    """The description of a bundled robot.
+    """The description of a bundled robot, read and validated once per process.
+
+    It is immutable, and a run loads its robot a few times (60 ms of YAML each).
 
     Args:
         name: One of `BUNDLED_ROBOTS` (``jvrc1``, ``talos``, ``g1``).

@@ -62,8 +62,8 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 import pinocchio as pin
+from numpy.typing import NDArray
 from scipy.signal import butter, filtfilt
 
 from exobench.control.servo import TrajectoryPlaybackController

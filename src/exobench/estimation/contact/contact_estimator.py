@@ -11,13 +11,14 @@ apart (the base force is only their sum).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
-from pydantic import Field
+from pydantic import Field, model_validator
 
+from exobench.estimation.contact.attachment_forces import DeclaredAttachment, attachment_forces
 from exobench.estimation.contact.base_state import BaseStateConfig, BaseStateEstimator
 from exobench.estimation.contact.contact_detector import ContactDetector, ContactDetectorConfig
 from exobench.estimation.contact.contact_link import ContactLinkSearch
@@ -67,6 +68,11 @@ class ContactEstimatorConfig(StrictConfig):
         alike_ratio: How many times the best line's unexplained residual another link's line
             may leave and still take a contact whose point the best's hides [-].
         multi: The multi-contact tracker's settings (``max_contacts`` above one).
+        attachments: Where a worn device is declared strapped to the robot (its links and
+            anchors; ``max_contacts`` above one): a contact found on such a link takes the
+            force the joint least squares of every declared attachment and the other contacts
+            gives it (`attachment_forces`), at the attachment's anchors; the links are still
+            the search's.
     """
 
     observer_gain_per_s: float = Field(default=150.0, gt=0.0, le=1000.0)
@@ -81,6 +87,19 @@ class ContactEstimatorConfig(StrictConfig):
     hidden_beyond_m: float = Field(default=0.02, gt=0.0)
     alike_ratio: float = Field(default=3.0, ge=1.0)
     multi: MultiContactConfig = MultiContactConfig()
+    attachments: tuple[DeclaredAttachment, ...] = ()
+
+    @model_validator(mode="after")
+    def _attachments_need_several_contacts(self) -> ContactEstimatorConfig:
+        if self.attachments and self.max_contacts < 2:
+            raise ValueError(
+                "declared attachments need max_contacts of 2 or more (a device holds the robot "
+                "in several places)"
+            )
+        links = [a.link for a in self.attachments]
+        if len(set(links)) < len(links):
+            raise ValueError("declare each link's attachment once, all its anchors together")
+        return self
 
 
 def location_time_constant_s(smoothing_s: float, motion_rad: float, speed_rad_s: float) -> float:
@@ -215,6 +234,8 @@ class ContactEstimator:
                 c.multi.model_copy(update={"max_contacts": c.max_contacts}),
             )
         self.data = robot.create_data()
+        for attachment in c.attachments:
+            robot.frame_id(attachment.link)  # an unknown link is refused now, not mid-run
         self._located = np.zeros(robot.pinocchio.nv)
         self._time_s = 0.0
 
@@ -327,7 +348,35 @@ class ContactEstimator:
         contacts = self.tracker.step(time_s, q, located)
         if not contacts:
             return ContactEstimate(time_s, True, force, (), None, None, q)
+        if self.config.attachments:
+            contacts = self._with_attachments(q, located, contacts)
         first = contacts[0]
         point = ContactPoint(first.link, first.point_m, first.normal, False)
         links = tuple(c.link for c in contacts)
         return ContactEstimate(time_s, True, force, links, None, point, q, contacts)
+
+    def _with_attachments(
+        self, q: FloatArray, located: FloatArray, contacts: tuple[LocatedContact, ...]
+    ) -> tuple[LocatedContact, ...]:
+        """The contacts on declared attachments' links with the attachments' forces."""
+        assert self.tracker is not None
+        declared = {a.link for a in self.config.attachments}
+        others = [(c.link, c.point_m) for c in contacts if c.link not in declared]
+        found = attachment_forces(
+            self.robot,
+            self.data,
+            q,
+            located,
+            self.tracker.weights,
+            self.config.attachments,
+            others,
+        )
+        by_link = {f.link: f for f in found}
+        held = [
+            c
+            if c.link not in by_link
+            else replace(c, point_m=by_link[c.link].point_m, force_N=by_link[c.link].force_N)
+            for c in contacts
+        ]
+        held.sort(key=lambda c: -float(np.linalg.norm(c.force_N)))
+        return tuple(held)

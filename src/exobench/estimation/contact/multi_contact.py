@@ -260,6 +260,11 @@ class MultiContactTracker:
         self._searched_s = -np.inf
         self._changed_s = -np.inf
 
+    @property
+    def weights(self) -> FloatArray:
+        """Each residual row's whitening weight: base force, base moment, each joint's [-]."""
+        return self._weights
+
     def reset(self) -> None:
         """Forget every contact."""
         self._slots = {}

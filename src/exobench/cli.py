@@ -343,7 +343,11 @@ def _cmd_contact(args: argparse.Namespace) -> int:
             f"{contact['probe']} on {contact['truth_link']}: force error "
             f"{_shown(contact['force_error_N'], 1, 'N')} (median), link right "
             f"{_shown(contact['link_accuracy'], 100, '%', 0)} of the contact time, "
-            f"point error {_shown(contact['point_error_median_m'], 1000, 'mm')} (median)"
+            + (
+                "point declared (the device's anchors)"
+                if contact.get("point_declared")
+                else f"point error {_shown(contact['point_error_median_m'], 1000, 'mm')} (median)"
+            )
         )
         if "supported_hold_s" in contact:
             print(

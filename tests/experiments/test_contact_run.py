@@ -163,6 +163,23 @@ def test_a_push_during_the_lift_is_found_and_the_untouched_lift_is_not(tmp_path)
         ("motion: walk\n", ["motion"]),
         ("probe: null\n", ["nothing touches the robot"]),
         ("estimator: {max_contacts: 9}\n", ["max_contacts"]),
+        ("declare_device_attachments: true\n", ["declare_device_attachments", "device"]),
+        (
+            "estimator:\n  max_contacts: 1\n  attachments:\n"
+            "    - {link: WAIST_R_S, anchors_m: [[0, 0, 0]]}\n",
+            ["attachments", "max_contacts"],
+        ),
+        (
+            "estimator:\n  max_contacts: 3\n  attachments:\n"
+            "    - {link: WAIST_R_S, anchors_m: [[0, 0, 0]]}\n"
+            "    - {link: WAIST_R_S, anchors_m: [[0, 0, 0.1]]}\n",
+            ["once"],
+        ),
+        (
+            "estimator:\n  max_contacts: 3\n  attachments:\n"
+            "    - {link: WAIST_R_S, anchors_m: []}\n",
+            ["anchors_m"],
+        ),
     ],
     ids=[
         "probe-and-probes",
@@ -171,6 +188,10 @@ def test_a_push_during_the_lift_is_found_and_the_untouched_lift_is_not(tmp_path)
         "motion",
         "nothing-touches",
         "max-contacts",
+        "declared-without-device",
+        "attachments-one-contact",
+        "attachment-twice",
+        "attachment-no-anchor",
     ],
 )
 def test_a_bad_multi_contact_config_is_one_line(tmp_path, capsys, text, words):
@@ -288,19 +309,20 @@ def test_where_the_worn_device_pushes_is_estimated_against_its_straps(tmp_path):
     contacts = {c["truth_link"]: c for c in summary["contacts"]}
     assert set(contacts) == {"WAIST_R_S", "R_HIP_Y_S", "L_HIP_Y_S"}
     # Measured: the trunk found 99.8 % of the time, the cuffs' pushes (through the hips' yaw
-    # axes, which the hip roll's links explain nearly as well) on the thighs 80-81 %; the
-    # forces split wrongly in height (the three contacts leave 15 unknowns to 15 loaded rows):
-    # docs/contact.md.
+    # axes, which the hip roll's links explain nearly as well) on the thighs 80-81 %
+    # (docs/contact.md).
     assert contacts["WAIST_R_S"]["link_accuracy"] >= 0.95
     assert contacts["R_HIP_Y_S"]["link_accuracy"] >= 0.7
     assert contacts["L_HIP_Y_S"]["link_accuracy"] >= 0.7
     # Issue 15: the links found during >= 90 % of the supported hold (the pressure at 90 % of
-    # its target and above: 2.08 s of the 3 s switched on; measured 100 % on all three). The
-    # net forces are 1.2-1.4 times the truth off (the vertical split), not within 10 %.
+    # its target and above: 2.08 s of the 3 s switched on; measured 100 % on all three), the
+    # net force on each within 10 % of the truth (measured 0.2-0.5 %: the attachments are
+    # declared, the frame's a wrench).
     for contact in contacts.values():
         assert contact["supported_hold_s"] > 1.5, contact
         assert contact["supported_link_accuracy"] >= 0.9, contact
-        assert contact["supported_force_error_share"] is not None, contact
+        assert contact["supported_force_error_share"] <= 0.1, contact
+        assert contact["point_declared"] and contact["point_error_median_m"] is None, contact
     header = (out / "contact.csv").read_text().splitlines()[0].split(",")
     assert "device_WAIST_R_S_true_force_x_N" in header
 

@@ -32,6 +32,7 @@ from exobench.devices.contact_probe import (
     held_profile,
 )
 from exobench.errors import InvalidParameterError, format_choices
+from exobench.estimation.contact.attachment_forces import DeclaredAttachment
 from exobench.estimation.contact.contact_detector import ContactDetectorConfig
 from exobench.estimation.contact.contact_estimator import (
     ContactEstimate,
@@ -114,6 +115,11 @@ class ContactScenarioConfig(StrictConfig):
         device: A device the robot wears in the probed run (not in the contact-free one):
             where its straps and cuffs push the robot is estimated too, against their truth
             (each link's straps summed).
+        declare_device_attachments: Tell the estimator where the worn device holds the robot
+            (each link's anchors, as the device is fitted: `DeclaredAttachment`), so that
+            its forces there come from the joint least squares of a frame's wrench and the
+            cuffs' forces (`attachment_forces`) instead of single forces searched on the
+            surfaces; the links are still found by the search.
         friction_from_calibration: Sweep the joints on a stand first (`exobench calibrate`)
             and raise each joint's threshold to its identified Coulomb friction plus the
             floor; the joints the sweep leaves alone (the fingers) take the largest identified.
@@ -130,6 +136,7 @@ class ContactScenarioConfig(StrictConfig):
     probe: ContactProbeConfig | None = THESIS_ELBOW_PULL
     probes: tuple[ContactProbeConfig, ...] = ()
     device: DeviceConfig | None = None
+    declare_device_attachments: bool = False
     friction_from_calibration: bool = False
     estimator: ContactEstimatorConfig = ContactEstimatorConfig(kind="pull")
     robot: RobotConfig = RobotConfig()
@@ -145,6 +152,13 @@ class ContactScenarioConfig(StrictConfig):
             raise ValueError(f"probe names must differ: {names}")
         if not names and self.device is None:
             raise ValueError("nothing touches the robot: give a probe, probes or a device")
+        if self.declare_device_attachments and (
+            self.device is None or self.estimator.max_contacts < 2
+        ):
+            raise ValueError(
+                "declare_device_attachments needs a device and estimator.max_contacts of 2 or "
+                "more (the device holds the robot in several places)"
+            )
         return self
 
     @property
@@ -217,10 +231,15 @@ def _monitored_run(
     base = Scenario.assemble(config.robot, config.sim, 0.0, device, duration_s, _plan(config))
     devices = (*base.devices, *(ContactProbe(base.robot, probe) for probe in probes))
     scenario = Scenario(base.robot, base.sim, base.plan, duration_s, devices)
+    settings = config.estimator
+    if worn and config.declare_device_attachments:
+        settings = settings.model_copy(
+            update={"attachments": (*settings.attachments, *device_attachments(base.devices))}
+        )
     # The estimator knows the robot as the controller does (the model error off the world's),
     # and its drives from their data sheet.
     estimator = ContactEstimator(
-        believed, thresholds, config.estimator, meshes, nominal_joint_drives(believed, config.sim)
+        believed, thresholds, settings, meshes, nominal_joint_drives(believed, config.sim)
     )
     monitor = ContactMonitor(estimator)
     plant = scenario.build_plant()
@@ -231,6 +250,22 @@ def _monitored_run(
     )
     monitor.postures = [p.qpos for p in postures.postures]
     return run, monitor
+
+
+def device_attachments(devices: tuple[Any, ...]) -> tuple[DeclaredAttachment, ...]:
+    """Where worn devices hold the robot, as their fit places them: each link's anchors.
+
+    What whoever straps the device on knows (the device's fit on the robot's model,
+    `lumbar_device_fit` for the lumbar frame), not the forces, which the estimator finds.
+    """
+    by_link: dict[str, list[tuple[float, float, float]]] = {}
+    for device in devices:
+        for _, link, point in getattr(device, "contact_columns", ()):
+            x, y, z = (float(c) for c in point)
+            by_link.setdefault(link, []).append((x, y, z))
+    return tuple(
+        DeclaredAttachment(link=link, anchors_m=tuple(anchors)) for link, anchors in by_link.items()
+    )
 
 
 def nominal_joint_drives(robot: RobotModel, sim: SimConfig) -> JointDrives:
@@ -379,6 +414,10 @@ def contact_figures(
     held_force: list[list[float]] = [[] for _ in truths]
     line_errors: list[float] = []
     found: list[set[str]] = [set() for _ in truths]
+    # A declared attachment's point is the declaration (the truth's own anchors), not a finding.
+    declared = [
+        config.declare_device_attachments and truth.supported is not None for truth in truths
+    ]
     for k, estimate in enumerate(estimates):
         pairs = match_contacts(estimate, truths, k, on) if estimate.in_contact else {}
         for i, truth in enumerate(truths):
@@ -394,7 +433,8 @@ def contact_figures(
             if contact is None:
                 continue
             found[i].add(contact.link)
-            point_errors[i].append(float(np.linalg.norm(contact.point_m - truth.point_m[k])))
+            if not declared[i]:
+                point_errors[i].append(float(np.linalg.norm(contact.point_m - truth.point_m[k])))
             error = float(np.linalg.norm(contact.force_N - truth.force_N[k]))
             force_errors[i].append(error)
             if held:
@@ -429,6 +469,7 @@ def contact_figures(
                 "links_found": sorted(found[i]),
                 "link_accuracy": float(np.mean(right[i])) if right[i] else None,
                 "point_error_median_m": median(point_errors[i]),
+                "point_declared": declared[i],
                 "force_error_N": median(force_errors[i]),
                 "force_peak_N": float(np.linalg.norm(truth.force_N, axis=1).max()),
                 **(

@@ -233,9 +233,10 @@ def _monitored_run(
     scenario = Scenario(base.robot, base.sim, base.plan, duration_s, devices)
     settings = config.estimator
     if worn and config.declare_device_attachments:
-        settings = settings.model_copy(
-            update={"attachments": (*settings.attachments, *device_attachments(base.devices))}
-        )
+        # What the config declares by hand stands; the device's fit adds the other links.
+        given = {a.link for a in settings.attachments}
+        fitted = tuple(a for a in device_attachments(base.devices) if a.link not in given)
+        settings = settings.model_copy(update={"attachments": (*settings.attachments, *fitted)})
     # The estimator knows the robot as the controller does (the model error off the world's),
     # and its drives from their data sheet.
     estimator = ContactEstimator(

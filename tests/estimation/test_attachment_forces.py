@@ -64,11 +64,13 @@ def test_a_frames_wrench_and_a_cuffs_force_come_back_beside_a_probes_push(jvrc, 
     frame = DeclaredAttachment(link="WAIST_R_S", anchors_m=TRUNK_ANCHORS)
     cuff = DeclaredAttachment(link="R_HIP_Y_S", anchors_m=CUFF_ANCHOR)
     assert frame.carries_moment and not cuff.carries_moment
-    found = attachment_forces(
+    fit = attachment_forces(
         jvrc, data, bent, residual, weights, [frame, cuff], [("L_ELBOW_P_S", probe_world)]
     )
-    assert [f.link for f in found] == ["WAIST_R_S", "R_HIP_Y_S"]
-    trunk, thigh = found
+    assert [f.link for f in fit.forces] == ["WAIST_R_S", "R_HIP_Y_S"]
+    trunk, thigh = fit.forces
+    # The three forces explain the whole residual.
+    np.testing.assert_allclose(fit.explained, residual, atol=1e-6)
     anchors = [_world(jvrc, data, bent, "WAIST_R_S", a) for a in TRUNK_ANCHORS]
     np.testing.assert_allclose(trunk.point_m, np.mean(anchors, axis=0), atol=1e-12)
     np.testing.assert_allclose(trunk.force_N, np.sum(trunk_forces, axis=0), atol=1e-5)
@@ -93,8 +95,8 @@ def test_a_frame_taken_for_one_force_splits_the_forces_wrongly(jvrc, bent):
     )
     wrench = DeclaredAttachment(link="WAIST_R_S", anchors_m=TRUNK_ANCHORS)
     truth = [np.sum(straps, axis=0), cuff_force]
-    as_forces = attachment_forces(jvrc, data, bent, residual, weights, [single, cuff])
-    as_wrench = attachment_forces(jvrc, data, bent, residual, weights, [wrench, cuff])
+    as_forces = attachment_forces(jvrc, data, bent, residual, weights, [single, cuff]).forces
+    as_wrench = attachment_forces(jvrc, data, bent, residual, weights, [wrench, cuff]).forces
     worst = max(
         np.linalg.norm(f.force_N - t) / np.linalg.norm(t)
         for f, t in zip(as_forces, truth, strict=True)

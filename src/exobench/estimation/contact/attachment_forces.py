@@ -68,6 +68,21 @@ class AttachmentForce:
     moment_Nm: FloatArray
 
 
+@dataclass(frozen=True)
+class AttachmentFit:
+    """The declared attachments' forces and what the fit explains.
+
+    Attributes:
+        forces: Each attachment's force and moment, in the declaration's order.
+        explained: The generalized force of the whole fit, the other contacts' forces included
+            (the residual's rows, Pinocchio's velocity convention) [N, N·m]; the residual less
+            it is what no declared attachment or found contact accounts for.
+    """
+
+    forces: list[AttachmentForce]
+    explained: FloatArray
+
+
 def attachment_forces(
     robot: RobotModel,
     data: pin.Data,
@@ -76,7 +91,7 @@ def attachment_forces(
     weights: FloatArray,
     attachments: Sequence[DeclaredAttachment],
     others: Sequence[tuple[str, FloatArray]] = (),
-) -> list[AttachmentForce]:
+) -> AttachmentFit:
     """The declared attachments' forces that, with the other contacts, best explain a residual.
 
     Args:
@@ -90,7 +105,8 @@ def attachment_forces(
             force there, solved for alongside.
 
     Returns:
-        Each attachment's force and moment, in ``attachments`` order.
+        Each attachment's force and moment, in ``attachments`` order, and the fit's
+        generalized force.
 
     Raises:
         InvalidParameterError: If the residual's or the weights' size is not the model's
@@ -105,7 +121,7 @@ def attachment_forces(
             f"{weights.shape}"
         )
     if not attachments:
-        return []
+        return AttachmentFit([], np.zeros(model.nv))
     pin.computeJointJacobians(model, data, q)
     pin.updateFramePlacements(model, data)
     columns: list[FloatArray] = []
@@ -123,7 +139,8 @@ def attachment_forces(
     for link, point in others:
         frame = robot.frame_id(link)
         columns.append(_point_jacobian(model, data, frame, np.asarray(point, dtype=float))[:3])
-    stacked = np.vstack(columns).T * weights[:, None]
+    unweighted = np.vstack(columns).T
+    stacked = unweighted * weights[:, None]
     solution = np.asarray(np.linalg.lstsq(stacked, residual * weights, rcond=None)[0], float)
     found, k = [], 0
     for attachment, point in zip(attachments, points, strict=True):
@@ -134,7 +151,7 @@ def attachment_forces(
             moment = solution[k : k + 3].copy()
             k += 3
         found.append(AttachmentForce(attachment.link, point, force, moment))
-    return found
+    return AttachmentFit(found, np.asarray(unweighted @ solution, dtype=float))
 
 
 def _point_jacobian(model: pin.Model, data: pin.Data, frame: int, point: FloatArray) -> FloatArray:

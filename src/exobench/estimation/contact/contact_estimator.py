@@ -370,7 +370,7 @@ class ContactEstimator:
             self.tracker.weights,
             self.config.attachments,
             others,
-        )
+        ).forces
         by_link = {f.link: f for f in found}
         held = [
             c

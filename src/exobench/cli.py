@@ -233,10 +233,27 @@ def _evaluate(config: Any, out: Path, args: argparse.Namespace) -> int:
                 f"error vs truth {waist.truth_rms_error_pct or float('nan'):.2f} % RMS"
             )
         print(line)
+        contacts = condition.facts.device_contacts
+        if contacts is not None:
+            print(f"  device's contacts: {_device_contacts_line(contacts)}")
     wall, factor = summary.wall_time_s, summary.realtime_factor
     print(f"wall time {wall:.0f} s (real-time factor {factor:.2f})")
     print(f"report: {out / 'report.html'}")
     return 0
+
+
+def _device_contacts_line(contacts: dict[str, Any]) -> str:
+    """`estimate_device_contacts`'s headline in one line."""
+    if "skipped" in contacts:
+        return f"skipped ({contacts['skipped']})"
+    forces = ", ".join(
+        f"{c['link']} {_shown(c['supported_force_error_share'], 100, '%', 1)}"
+        for c in contacts["contacts"]
+    )
+    return (
+        f"force off over the supported hold (median) {forces}; another contact found for "
+        f"{_shown(contacts['unexpected_contact_s'], 1000, 'ms', 0)}"
+    )
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:

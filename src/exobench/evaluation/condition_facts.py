@@ -44,6 +44,8 @@ class ConditionFacts:
         fault_starts_s: When each of them starts [s].
         safety_stop: When and why the safety monitor held step 1's tracker (None: it did not).
         rendered: The strip, when rendering was asked for (None: it was not).
+        device_contacts: The device's forces on the robot as step 1's readings give them
+            (`estimate_device_contacts`, its table left out; None: not asked for).
     """
 
     step1_fall: str | None
@@ -65,10 +67,13 @@ class ConditionFacts:
     fault_starts_s: list[float] = field(default_factory=list)
     safety_stop: str | None = None
     rendered: StripOutcome | None = None
+    device_contacts: dict[str, Any] | None = None
 
     def as_json(self) -> dict[str, Any]:
         """The facts as ``summary.json`` holds them (the strip's keys only when rendered)."""
         data = asdict(self)
+        if data["device_contacts"] is None:
+            del data["device_contacts"]  # not asked for: the summary as it was
         rendered = data.pop("rendered")
         if rendered is not None:
             data |= rendered

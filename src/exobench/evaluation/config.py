@@ -71,6 +71,10 @@ class EvaluationConfig(StrictConfig):
         robot: The robot.
         sim: The simulated world.
         render: Render the robot wearing the device.
+        device_contacts: Estimate how hard the device pushes the robot where it is strapped,
+            in step 1, from the robot's sensors alone (`estimate_device_contacts`):
+            ``device_contacts.json`` and ``.csv`` in each condition's folder, the headline in
+            the summary.
     """
 
     device: DeviceConfig = Field(default_factory=default_lift_device)
@@ -89,6 +93,7 @@ class EvaluationConfig(StrictConfig):
     robot: RobotConfig = RobotConfig()
     sim: SimConfig = SimConfig()
     render: bool = True
+    device_contacts: bool = False
 
     @model_validator(mode="after")
     def _unique_conditions(self) -> EvaluationConfig:

@@ -22,6 +22,7 @@ from exobench.control.servo import TrajectoryPlaybackController
 from exobench.evaluation.assist_extraction import device_force_at, extract_assist
 from exobench.evaluation.condition_facts import ConditionFacts, StripOutcome
 from exobench.evaluation.config import ConditionConfig, EvaluationConfig
+from exobench.evaluation.device_contacts import estimate_device_contacts
 from exobench.evaluation.exact_replay import replay_measured_angles
 from exobench.experiments.lift_config import LiftRunConfig
 from exobench.experiments.lift_run import lift_scenario
@@ -31,6 +32,7 @@ from exobench.experiments.path_state_recorder import CONTROLLER_COLUMNS
 from exobench.experiments.posture_strip import start_strip, strip_postures
 from exobench.experiments.scenario import Scenario, ScenarioRun
 from exobench.experiments.sensor_table import sensor_columns
+from exobench.io.run_directory import write_json
 from exobench.io.timeseries import write_timeseries_csv
 
 
@@ -120,6 +122,14 @@ def _steps_2_and_3(
     # Step 3, on the common time base of the control periods.
     assist = extract_assist(with_device, step2.series, columns, robot.joint_names)
     _write_tables(folder, setup, step1, step2, assist)
+    contacts = None
+    if config.device_contacts:
+        contacts = estimate_device_contacts(scenario.robot, scenario.sim, step1.run, step2)
+        if "table" in contacts:
+            write_timeseries_csv(
+                folder / "device_contacts.csv", contacts.pop("columns"), contacts.pop("table")
+            )
+        write_json(folder / "device_contacts.json", contacts)
     faults = getattr(run.device, "faults", ())
     facts = ConditionFacts(
         step1_fall=_fall(step1.run),
@@ -146,6 +156,7 @@ def _steps_2_and_3(
             if setup.safety is not None and setup.safety.held_at_s is not None
             else None
         ),
+        device_contacts=contacts,
     )
     return facts
 

@@ -1,0 +1,177 @@
+"""How hard the evaluated device pushes the robot in step 1, from the robot's sensors alone.
+
+Issue 15's item 4 inside the evaluation. After the steps, step 1's readings go through the
+contact estimator's front end as they would on the robot: the base state
+(`BaseStateEstimator`) and the generalized-momentum observer's residual
+(`GeneralizedMomentumObserver`). The device is declared where its fit straps it
+(`DeclaredAttachment`: the back frame's anchors on the trunk, each cuff's on its thigh), so its
+contacts are excluded from the search by configuration: each reading's residual is explained by
+the frame's wrench and the cuffs' forces (`attachment_forces`), and what they leave, turned into
+the world as the base's force, goes to a `ContactDetector`: with nothing else touching the
+robot, every detection on it is a false one. The rows are whitened as the multi-contact
+tracker whitens them, the joints' by thresholds from step 2's readings (the same motion replayed
+without the device: the contact-free run, `calibrate_joint_thresholds`), and the detector's
+thresholds raised above the base force of that run (`calibrated_detector`).
+
+Against the device's logged strap and cuff forces, each link's summed (`device_contact_truths`):
+the force error over the supported hold (`supported_readings`) and over the whole step.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+
+from exobench.estimation.contact.attachment_forces import attachment_forces
+from exobench.estimation.contact.base_state import BaseState, BaseStateEstimator
+from exobench.estimation.contact.contact_detector import ContactDetector
+from exobench.estimation.contact.contact_estimator import ContactEstimate, ContactEstimatorConfig
+from exobench.estimation.contact.contact_link import calibrate_joint_thresholds
+from exobench.estimation.contact.momentum_observer import GeneralizedMomentumObserver
+from exobench.estimation.contact.multi_contact import MultiContactConfig
+from exobench.experiments.contact_run import (
+    calibrated_detector,
+    device_attachments,
+    device_contact_truths,
+    nominal_joint_drives,
+)
+from exobench.experiments.scenario import ScenarioRun
+from exobench.experiments.sensor_table import sensors_from_row
+from exobench.robot.model import RobotModel
+from exobench.sim.config import SimConfig
+
+FloatArray = NDArray[np.float64]
+
+SETTINGS = ContactEstimatorConfig(kind="push", max_contacts=3)
+"""The estimator's settings (gain, detector, threshold margin and floor, whitening scales)."""
+
+SETTLED_S = 0.1
+"""The observer's own start, left out of the thresholds' run [s]."""
+
+
+def _front_end(
+    robot: RobotModel, sim: SimConfig, table: FloatArray
+) -> tuple[list[BaseState], FloatArray, FloatArray]:
+    """The base states, the observer's residuals and the times of a run's readings."""
+    base = BaseStateEstimator(robot, SETTINGS.base_state)
+    observer = GeneralizedMomentumObserver(
+        robot, SETTINGS.observer_gain_per_s, nominal_joint_drives(robot, sim)
+    )
+    readings = [sensors_from_row(robot, row) for row in table]
+    state = base.reset(readings[0])
+    observer.reset(state.q, state.v, readings[0])
+    states, residuals = [state], [observer.residual.copy()]
+    for reading in readings[1:]:
+        state = base.step(reading)
+        states.append(state)
+        residuals.append(observer.step(state.q, state.v, reading).copy())
+    return states, np.array(residuals), table[:, 0].copy()
+
+
+def estimate_device_contacts(
+    robot: RobotModel, sim: SimConfig, step1: ScenarioRun, step2: ScenarioRun
+) -> dict[str, Any]:
+    """The device's forces on the robot in step 1, estimated, against their truth.
+
+    Args:
+        robot: The robot as the controller knows it (the loads included).
+        sim: The simulated world (the joints' data sheet gives the observer's drives).
+        step1: Step 1's run (the device worn, its truth logged).
+        step2: The kept replay of step 2 (no device: the contact-free run).
+
+    Returns:
+        ``device_contacts.json``'s figures (``skipped`` with the reason for a device that
+        touches the robot nowhere).
+    """
+    attachments = device_attachments(step1.plant.scene.devices)
+    if not attachments:
+        return {"skipped": "the device acts through generalized forces only: it has no contacts"}
+    _, free, free_times = _front_end(robot, sim, step2.series)
+    settled = free_times > SETTLED_S
+    thresholds = calibrate_joint_thresholds(
+        free[settled, robot.base_dofs :], SETTINGS.threshold_margin, SETTINGS.threshold_floor_Nm
+    )
+    floor = float(np.linalg.norm(free[settled, :3], axis=1).max())
+    detector = ContactDetector(
+        calibrated_detector(SETTINGS.detector, floor, SETTINGS.threshold_margin)
+    )
+    multi = MultiContactConfig()
+    weights = np.concatenate(
+        [
+            np.full(3, 1.0 / multi.base_force_scale_N),
+            np.full(3, 1.0 / multi.base_moment_scale_Nm),
+            1.0 / thresholds,
+        ]
+    )
+    states, residuals, times = _front_end(robot, sim, step1.series)
+    data = robot.create_data()
+    forces = np.zeros((len(attachments), times.size, 3))
+    unexpected = np.zeros(times.size, dtype=bool)
+    detector.reset()
+    for k, (state, residual) in enumerate(zip(states, residuals, strict=True)):
+        fit = attachment_forces(robot, data, state.q, residual, weights, attachments)
+        for a, found in enumerate(fit.forces):
+            forces[a, k] = found.force_N
+        left = residual - fit.explained
+        rotation = pin.Quaternion(state.q[3:7]).toRotationMatrix()
+        unexpected[k] = detector.step(float(times[k]), rotation @ left[:3]).in_contact
+    # The truth placed by the estimated configurations, as a contact scenario's.
+    placed = [
+        ContactEstimate(float(t), False, np.zeros(3), (), None, None, state.q)
+        for state, t in zip(states, times, strict=True)
+    ]
+    truths = {t.link: t for t in device_contact_truths(step1, robot, placed)}
+    period = float(np.median(np.diff(times))) if times.size > 1 else 0.0
+    contacts = []
+    table = [times]
+    names = ["time_s"]
+    for a, attachment in enumerate(attachments):
+        truth = truths[attachment.link]
+        error = np.linalg.norm(forces[a] - truth.force_N, axis=1)
+        size = np.linalg.norm(truth.force_N, axis=1)
+        held = truth.supported if truth.supported is not None else np.ones(times.size, bool)
+        held = held & (size > 1.0)
+        contacts.append(
+            {
+                "link": attachment.link,
+                "anchors": len(attachment.anchors_m),
+                "force_peak_N": float(size.max()),
+                "force_error_N": float(np.median(error[size > 1.0]))
+                if np.any(size > 1.0)
+                else None,
+                "supported_hold_s": float(np.sum(held) * period),
+                "supported_force_error_share": float(np.median(error[held] / size[held]))
+                if held.any()
+                else None,
+                "supported_force_error_share_p95": float(
+                    np.percentile(error[held] / size[held], 95)
+                )
+                if held.any()
+                else None,
+            }
+        )
+        table += [*forces[a].T, *truth.force_N.T]
+        names += [f"{attachment.link}_f{x}_N" for x in "xyz"]
+        names += [f"{attachment.link}_true_f{x}_N" for x in "xyz"]
+    table.append(unexpected.astype(float))
+    names.append("unexpected_contact")
+    return {
+        "attachments": [a.link for a in attachments],
+        "contacts": contacts,
+        "unexpected_contact_s": float(np.sum(unexpected) * period),
+        "longest_unexpected_contact_s": _longest(unexpected) * period,
+        "columns": names,
+        "table": np.column_stack(table),
+    }
+
+
+def _longest(flags: NDArray[np.bool_]) -> int:
+    """The longest run of consecutive true flags [readings]."""
+    longest = run = 0
+    for flag in flags.tolist():
+        run = run + 1 if flag else 0
+        longest = max(longest, run)
+    return longest

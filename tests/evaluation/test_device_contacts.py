@@ -1,0 +1,52 @@
+"""Issue 15 item 4 inside the evaluation: how hard the device pushes the robot in step 1, from
+the robot's sensors, against the device's logged strap and cuff forces."""
+
+import json
+
+import numpy as np
+import pytest
+
+from exobench.devices.config import PassiveElasticConfig
+from exobench.evaluation.config import ConditionConfig, EvaluationConfig
+from exobench.evaluation.device_contacts import estimate_device_contacts
+from exobench.evaluation.evaluate import run_evaluation
+from exobench.experiments.hold import hold_scenario
+from exobench.experiments.hold_config import HoldConfig
+from exobench.experiments.scenario import run_scenario
+from exobench.io.timeseries import read_timeseries_csv
+
+
+@pytest.mark.slow
+def test_the_devices_forces_in_step_1_are_measured_and_nothing_else_is_found(tmp_path):
+    config = EvaluationConfig(
+        duration_s=9.0,
+        conditions=(ConditionConfig(name="4kg", load_kg=4.0),),
+        render=False,
+        device_contacts=True,
+    )
+    out = tmp_path / "evaluation"
+    run_evaluation(config, out, show_progress=False, workers=1, report=False)
+    figures = json.loads((out / "conditions" / "4kg" / "device_contacts.json").read_text())
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["4kg"]["device_contacts"] == figures
+    assert figures["attachments"] == ["WAIST_R_S", "R_HIP_Y_S", "L_HIP_Y_S"]
+    # Measured on the demo's 20 s condition: 0.26-0.29 % off at the median, 1.0-1.4 % at the
+    # 95th percentile; the issue's bound is 10 %.
+    for contact in figures["contacts"]:
+        assert contact["supported_hold_s"] > 3.0, contact
+        assert contact["supported_force_error_share"] <= 0.1, contact
+        assert contact["force_peak_N"] > 100.0, contact
+    # Nothing but the device touches the robot: no contact is left over.
+    assert figures["longest_unexpected_contact_s"] <= 0.01
+    columns, table = read_timeseries_csv(out / "conditions" / "4kg" / "device_contacts.csv")
+    assert columns[0] == "time_s" and "WAIST_R_S_true_fz_N" in columns
+    assert np.all(np.isfinite(table))
+
+
+def test_a_device_that_touches_nowhere_is_skipped_with_the_reason():
+    scenario = hold_scenario(
+        HoldConfig(duration_s=0.1, device=PassiveElasticConfig(), snapshot=False)
+    )
+    run = run_scenario(scenario, show_progress=False)
+    figures = estimate_device_contacts(scenario.robot, scenario.sim, run, run)
+    assert "no contacts" in figures["skipped"]

@@ -14,6 +14,7 @@ from exobench.experiments.hold import hold_scenario
 from exobench.experiments.hold_config import HoldConfig
 from exobench.experiments.scenario import run_scenario
 from exobench.io.timeseries import read_timeseries_csv
+from exobench.sim.config import SimConfig
 
 
 @pytest.mark.slow
@@ -50,3 +51,8 @@ def test_a_device_that_touches_nowhere_is_skipped_with_the_reason():
     run = run_scenario(scenario, show_progress=False)
     figures = estimate_device_contacts(scenario.robot, scenario.sim, run, run)
     assert "no contacts" in figures["skipped"]
+
+
+def test_the_estimate_is_refused_for_a_robot_on_a_stand():
+    with pytest.raises(ValueError, match="standing on its soles"):
+        EvaluationConfig(device_contacts=True, sim=SimConfig(fixed_base=True))

@@ -99,6 +99,11 @@ class EvaluationConfig(StrictConfig):
     def _unique_conditions(self) -> EvaluationConfig:
         # Each condition's tables go to conditions/<name>/: one name twice overwrites them.
         require_unique([c.name for c in self.conditions], "condition names")
+        if self.device_contacts and self.sim.fixed_base:
+            raise ValueError(
+                "device_contacts needs the robot standing on its soles (sim.fixed_base: false): "
+                "the contact estimator's base state comes from the IMU and the stance legs"
+            )
         return self
 
     def run_config(self, condition: ConditionConfig) -> LiftRunConfig:

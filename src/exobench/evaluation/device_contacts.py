@@ -31,7 +31,6 @@ from exobench.estimation.contact.contact_detector import ContactDetector
 from exobench.estimation.contact.contact_estimator import ContactEstimate, ContactEstimatorConfig
 from exobench.estimation.contact.contact_link import calibrate_joint_thresholds
 from exobench.estimation.contact.momentum_observer import GeneralizedMomentumObserver
-from exobench.estimation.contact.multi_contact import MultiContactConfig
 from exobench.experiments.contact_run import (
     calibrated_detector,
     device_attachments,
@@ -98,7 +97,7 @@ def estimate_device_contacts(
     detector = ContactDetector(
         calibrated_detector(SETTINGS.detector, floor, SETTINGS.threshold_margin)
     )
-    multi = MultiContactConfig()
+    multi = SETTINGS.multi
     weights = np.concatenate(
         [
             np.full(3, 1.0 / multi.base_force_scale_N),

@@ -45,7 +45,8 @@ def run_condition(
     ``assist.csv`` (step 3), ``device_truth.csv`` (the device's generalized force in step 1 at
     the same times), ``device_state.csv`` (its valve, pressure, muscle, hinge and strap state,
     for a device that has one), ``controller.csv``, ``reference.csv`` (``f_trg(x)``, and the
-    device's part of it: the field's curve), ``strip.png``.
+    device's part of it: the field's curve), ``strip.png``; with ``device_contacts``,
+    ``device_contacts.json`` and ``device_contacts.csv`` (`estimate_device_contacts`).
 
     Args:
         config: The evaluation.

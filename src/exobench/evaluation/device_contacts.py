@@ -31,6 +31,7 @@ from exobench.estimation.contact.contact_detector import ContactDetector
 from exobench.estimation.contact.contact_estimator import ContactEstimate, ContactEstimatorConfig
 from exobench.estimation.contact.contact_link import calibrate_joint_thresholds
 from exobench.estimation.contact.momentum_observer import GeneralizedMomentumObserver
+from exobench.estimation.contact.multi_contact import residual_weights
 from exobench.experiments.contact_run import (
     calibrated_detector,
     device_attachments,
@@ -97,14 +98,7 @@ def estimate_device_contacts(
     detector = ContactDetector(
         calibrated_detector(SETTINGS.detector, floor, SETTINGS.threshold_margin)
     )
-    multi = SETTINGS.multi
-    weights = np.concatenate(
-        [
-            np.full(3, 1.0 / multi.base_force_scale_N),
-            np.full(3, 1.0 / multi.base_moment_scale_Nm),
-            1.0 / thresholds,
-        ]
-    )
+    weights = residual_weights(SETTINGS.multi, thresholds)
     states, residuals, times = _front_end(robot, sim, step1.series)
     data = robot.create_data()
     forces = np.zeros((len(attachments), times.size, 3))

@@ -76,8 +76,13 @@ def _torso_key(number: int) -> str:
     return TORSO_GROUP if number == 1 else f"{TORSO_GROUP}/{number}"
 
 
+def _group(key: str) -> str:
+    """The joint group a slot is on (a second torso contact's slot is on the torso too)."""
+    return key.split("/")[0]
+
+
 def _is_torso(key: str) -> bool:
-    return key.split("/")[0] == TORSO_GROUP
+    return _group(key) == TORSO_GROUP
 
 
 class MultiContactConfig(StrictConfig):
@@ -107,6 +112,21 @@ class MultiContactConfig(StrictConfig):
     base_moment_scale_Nm: float = Field(default=0.3, gt=0.0)
     search_period_s: float = Field(default=0.05, ge=0.0)
     settle_s: float = Field(default=0.15, ge=0.0)
+
+
+def residual_weights(config: MultiContactConfig, thresholds_Nm: FloatArray) -> FloatArray:
+    """Each residual row's whitening weight: base force, base moment, each joint's [-].
+
+    The base rows by their noise scales, each joint's by its threshold (its contact-free
+    residual and friction), so that every row's unit is its own noise.
+    """
+    return np.concatenate(
+        [
+            np.full(3, 1.0 / config.base_force_scale_N),
+            np.full(3, 1.0 / config.base_moment_scale_Nm),
+            1.0 / np.asarray(thresholds_Nm, dtype=float),
+        ]
+    )
 
 
 @dataclass(frozen=True)
@@ -226,13 +246,7 @@ class MultiContactTracker:
         self.data = robot.create_data()
         model = robot.pinocchio
         self._friction = float(np.tan(np.radians(c.cone_deg)))
-        self._weights = np.concatenate(
-            [
-                np.full(3, 1.0 / c.base_force_scale_N),
-                np.full(3, 1.0 / c.base_moment_scale_Nm),
-                1.0 / thresholds,
-            ]
-        )
+        self._weights = residual_weights(c, thresholds)
         self._row = {int(model.getJointId(n)): k for k, n in enumerate(robot.joint_names)}
         self.limbs, self.torso = contact_limbs(robot, self.samples.joints)
         parents = [int(p) for p in model.parents]
@@ -546,7 +560,7 @@ class MultiContactTracker:
                     np.asarray(placement.act(h.point)),
                     np.asarray(placement.rotation @ h.normal),
                     np.asarray(placement.rotation @ forces[limb]),
-                    limb.split("/")[0],  # a second torso contact's slot is on the torso too
+                    _group(limb),
                 )
             )
         found.sort(key=lambda c: -float(np.linalg.norm(c.force_N)))

@@ -9,9 +9,9 @@ contacts are excluded from the search by configuration: each reading's residual 
 the frame's wrench and the cuffs' forces (`attachment_forces`), and what they leave, turned into
 the world as the base's force, goes to a `ContactDetector`: with nothing else touching the
 robot, every detection on it is a false one. The rows are whitened as the multi-contact
-tracker whitens them, the joints' by thresholds from step 2's readings (the same motion replayed
-without the device: the contact-free run, `calibrate_joint_thresholds`), and the detector's
-thresholds raised above the base force of that run (`calibrated_detector`).
+tracker whitens them (`residual_weights`), the joints' by thresholds from step 2's readings (the
+same motion replayed without the device: the contact-free run), and the detector's thresholds
+are raised above that run's base force: `contact_free_calibration`, a contact scenario's own.
 
 Against the device's logged strap and cuff forces, each link's summed (`device_contact_truths`):
 the force error over the supported hold (`supported_readings`) and over the whole step.
@@ -29,11 +29,10 @@ from exobench.estimation.contact.attachment_forces import attachment_forces
 from exobench.estimation.contact.base_state import BaseState, BaseStateEstimator
 from exobench.estimation.contact.contact_detector import ContactDetector
 from exobench.estimation.contact.contact_estimator import ContactEstimate, ContactEstimatorConfig
-from exobench.estimation.contact.contact_link import calibrate_joint_thresholds
 from exobench.estimation.contact.momentum_observer import GeneralizedMomentumObserver
 from exobench.estimation.contact.multi_contact import residual_weights
 from exobench.experiments.contact_run import (
-    calibrated_detector,
+    contact_free_calibration,
     device_attachments,
     device_contact_truths,
     nominal_joint_drives,
@@ -47,9 +46,6 @@ FloatArray = NDArray[np.float64]
 
 SETTINGS = ContactEstimatorConfig(kind="push", max_contacts=3)
 """The estimator's settings (gain, detector, threshold margin and floor, whitening scales)."""
-
-SETTLED_S = 0.1
-"""The observer's own start, left out of the thresholds' run [s]."""
 
 
 def _front_end(
@@ -90,14 +86,8 @@ def estimate_device_contacts(
     if not attachments:
         return {"skipped": "the device acts through generalized forces only: it has no contacts"}
     _, free, free_times = _front_end(robot, sim, step2.series)
-    settled = free_times > SETTLED_S
-    thresholds = calibrate_joint_thresholds(
-        free[settled, robot.base_dofs :], SETTINGS.threshold_margin, SETTINGS.threshold_floor_Nm
-    )
-    floor = float(np.linalg.norm(free[settled, :3], axis=1).max())
-    detector = ContactDetector(
-        calibrated_detector(SETTINGS.detector, floor, SETTINGS.threshold_margin)
-    )
+    thresholds, detected = contact_free_calibration(robot, free, free_times, SETTINGS)
+    detector = ContactDetector(detected)
     weights = residual_weights(SETTINGS.multi, thresholds)
     states, residuals, times = _front_end(robot, sim, step1.series)
     data = robot.create_data()

@@ -597,23 +597,51 @@ def contact_thresholds(
         "contact-free run",
         False,
     )
-    all_rows = np.array(calibration.residuals)
-    residuals = all_rows[:, robot.base_dofs :]
-    times = np.array([e.time_s for e in calibration.estimates])
     friction = identified_friction(config, robot) if config.friction_from_calibration else None
-    # The observer's first 0.1 s is its own start, not the robot's noise.
-    settled = times > 0.1
-    thresholds = calibrate_joint_thresholds(
-        residuals[settled],
-        config.estimator.threshold_margin,
-        config.estimator.threshold_floor_Nm,
+    thresholds, detector = contact_free_calibration(
+        robot,
+        np.array(calibration.residuals),
+        np.array([e.time_s for e in calibration.estimates]),
+        config.estimator,
         friction,
     )
-    floor = float(np.linalg.norm(all_rows[settled, :3], axis=1).max()) if settled.any() else 0.0
-    detector = calibrated_detector(
-        config.estimator.detector, floor, config.estimator.threshold_margin
-    )
     return robot, thresholds, detector
+
+
+OBSERVER_START_S = 0.1
+"""The observer's own start, left out of a contact-free run's calibration [s]."""
+
+
+def contact_free_calibration(
+    robot: RobotModel,
+    residuals: FloatArray,
+    times: FloatArray,
+    settings: ContactEstimatorConfig,
+    friction_Nm: FloatArray | None = None,
+) -> tuple[FloatArray, ContactDetectorConfig]:
+    """The link search's thresholds and the detector's from a contact-free run's residuals.
+
+    Args:
+        robot: The robot model.
+        residuals: (readings x nv) the observer's residual, all rows.
+        times: Each reading's time [s].
+        settings: The estimator's margin, floor and detector.
+        friction_Nm: Each joint's identified Coulomb friction [N·m] (None: none).
+
+    Returns:
+        Each joint's threshold (`calibrate_joint_thresholds`) and the detector
+        (`calibrated_detector`).
+    """
+    # The observer's first 0.1 s is its own start, not the robot's noise.
+    settled = np.asarray(times) > OBSERVER_START_S
+    thresholds = calibrate_joint_thresholds(
+        residuals[settled, robot.base_dofs :],
+        settings.threshold_margin,
+        settings.threshold_floor_Nm,
+        friction_Nm,
+    )
+    floor = float(np.linalg.norm(residuals[settled, :3], axis=1).max()) if settled.any() else 0.0
+    return thresholds, calibrated_detector(settings.detector, floor, settings.threshold_margin)
 
 
 def probed_run(

@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 from exobench.estimation.contact.attachment_forces import attachment_forces
 from exobench.estimation.contact.base_state import BaseState, BaseStateEstimator
 from exobench.estimation.contact.contact_detector import ContactDetector
-from exobench.estimation.contact.contact_estimator import ContactEstimate, ContactEstimatorConfig
+from exobench.estimation.contact.contact_estimator import ContactEstimatorConfig
 from exobench.estimation.contact.momentum_observer import GeneralizedMomentumObserver
 from exobench.estimation.contact.multi_contact import residual_weights
 from exobench.experiments.contact_run import (
@@ -102,11 +102,8 @@ def estimate_device_contacts(
         rotation = pin.Quaternion(state.q[3:7]).toRotationMatrix()
         unexpected[k] = detector.step(float(times[k]), rotation @ left[:3]).in_contact
     # The truth placed by the estimated configurations, as a contact scenario's.
-    placed = [
-        ContactEstimate(float(t), False, np.zeros(3), (), None, None, state.q)
-        for state, t in zip(states, times, strict=True)
-    ]
-    truths = {t.link: t for t in device_contact_truths(step1, robot, placed)}
+    placed = device_contact_truths(step1, robot, times, [state.q for state in states])
+    truths = {t.link: t for t in placed}
     period = float(np.median(np.diff(times))) if times.size > 1 else 0.0
     contacts = []
     table = [times]

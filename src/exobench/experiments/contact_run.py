@@ -261,12 +261,21 @@ def device_attachments(devices: tuple[Any, ...]) -> tuple[DeclaredAttachment, ..
     """
     by_link: dict[str, list[tuple[float, float, float]]] = {}
     for device in devices:
-        for _, link, point in getattr(device, "contact_columns", ()):
-            x, y, z = (float(c) for c in point)
-            by_link.setdefault(link, []).append((x, y, z))
+        for link, anchors in _anchors_by_link(device).items():
+            for _, point in anchors:
+                x, y, z = (float(c) for c in point)
+                by_link.setdefault(link, []).append((x, y, z))
     return tuple(
         DeclaredAttachment(link=link, anchors_m=tuple(anchors)) for link, anchors in by_link.items()
     )
+
+
+def _anchors_by_link(device: Any) -> dict[str, list[tuple[str, FloatArray]]]:
+    """A device's contacts by the robot link they hold: each one's truth stem and anchor."""
+    by_link: dict[str, list[tuple[str, FloatArray]]] = {}
+    for stem, link, point in getattr(device, "contact_columns", ()):
+        by_link.setdefault(link, []).append((stem, point))
+    return by_link
 
 
 def nominal_joint_drives(robot: RobotModel, sim: SimConfig) -> JointDrives:
@@ -686,19 +695,25 @@ def probed_figures(
     for probe in probes:
         force, point = contact_truth(run, probe.config.name, times)
         truths.append(ProbeTruth(probe.config.name, probe.link, force, point - world_offset))
-    truths += device_contact_truths(run, robot, estimates)
+    truths += device_contact_truths(run, robot, times, [e.q for e in estimates])
     return contact_figures(config, robot, truths, estimates), truths
 
 
 def device_contact_truths(
-    run: Any, robot: RobotModel, estimates: list[ContactEstimate]
+    run: Any, robot: RobotModel, times: FloatArray, configurations: list[FloatArray]
 ) -> list[ProbeTruth]:
     """Where the worn devices push the robot: per robot link the sum of their straps' forces.
 
     The point is the mean of the link's anchors, placed by the estimator's configuration (the
     truth logs the forces, not the anchors' places; the base state is millimetres off).
+
+    Args:
+        run: The run the devices were worn in (their truth logged).
+        robot: The robot model.
+        times: The readings' times [s].
+        configurations: The estimator's configuration at each reading.
     """
-    times = np.array([e.time_s for e in estimates])
+    times = np.asarray(times, dtype=float)
     truth = run.device_truth
     columns = list(run.device_columns)
     rows = np.clip(np.searchsorted(truth[:, 0], times), 0, truth.shape[0] - 1)
@@ -707,9 +722,7 @@ def device_contact_truths(
     contacts: list[tuple[NDArray[np.bool_], str, FloatArray, FloatArray]] = []
     for device in devices:
         prefix = device_truth_prefix(device, devices)
-        by_link: dict[str, list[tuple[str, FloatArray]]] = {}
-        for stem, link, point in device.contact_columns:
-            by_link.setdefault(link, []).append((stem, point))
+        by_link = _anchors_by_link(device)
         if not by_link:
             continue
         held = supported_readings(device, prefix, truth, columns, rows)
@@ -723,8 +736,8 @@ def device_contact_truths(
     model, data = robot.pinocchio, robot.create_data()
     frames = [robot.frame_id(link) for _, link, _, _ in contacts]
     points = np.empty((len(contacts), times.size, 3))
-    for k, estimate in enumerate(estimates):
-        pin.framesForwardKinematics(model, data, estimate.q)
+    for k, q in enumerate(configurations):
+        pin.framesForwardKinematics(model, data, q)
         for c, (frame, (_, _, _, local)) in enumerate(zip(frames, contacts, strict=True)):
             points[c, k] = data.oMf[frame].act(local)
     return [

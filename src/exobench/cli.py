@@ -236,6 +236,9 @@ def _evaluate(config: Any, out: Path, args: argparse.Namespace) -> int:
         contacts = condition.facts.device_contacts
         if contacts is not None:
             print(f"  device's contacts: {_device_contacts_line(contacts)}")
+            if "observability" in contacts:
+                seen = contacts["observability"]["points_searched"]
+                print(f"  {_observability_line('points searched', seen)}")
     wall, factor = summary.wall_time_s, summary.realtime_factor
     print(f"wall time {wall:.0f} s (real-time factor {factor:.2f})")
     print(f"report: {out / 'report.html'}")
@@ -339,6 +342,18 @@ def _shown(value: float | None, scale: float, unit: str, digits: int = 1) -> str
     return "none" if value is None else f"{scale * value:.{digits}f} {unit}"
 
 
+def _observability_line(hypothesis: str, seen: dict[str, Any]) -> str:
+    """What the residual rows tell of the device's contacts (`contact_observability`)."""
+    line = (
+        f"device's contacts, {hypothesis}: {seen['unknowns']} unknowns, rank {seen['rank']} "
+        f"on {seen['loaded_rows']} loaded rows, observable at "
+        f"{100 * seen['observable_share']:.0f} % of the supported hold's readings"
+    )
+    for blind in seen["unobservable"]:
+        line += "; blind to " + " ".join(f"{v:+.2f} {name}" for name, v in blind.items())
+    return line
+
+
 def _cmd_contact(args: argparse.Namespace) -> int:
     from exobench.experiments.contact_run import ContactScenarioConfig, run_contact
     from exobench.io.config_file import load_config
@@ -372,6 +387,10 @@ def _cmd_contact(args: argparse.Namespace) -> int:
                 f"link right {_shown(contact['supported_link_accuracy'], 100, '%', 0)}, force "
                 f"{_shown(contact['supported_force_error_share'], 100, '%', 0)} off (median)"
             )
+    seen = summary.get("device_observability")
+    if seen is not None:
+        print(_observability_line("anchors declared", seen["declared"]))
+        print(_observability_line("points searched", seen["points_searched"]))
     rendered = ", render.png" if summary.get("render", {}).get("snapshot") else ""
     print(f"summary: {args.out / 'summary.json'}; figures: force.png, where.png{rendered}")
     return 0

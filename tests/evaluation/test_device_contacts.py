@@ -39,6 +39,13 @@ def test_the_devices_forces_in_step_1_are_measured_and_nothing_else_is_found(tmp
         assert contact["force_peak_N"] > 100.0, contact
     # Nothing but the device touches the robot: no contact is left over.
     assert figures["longest_unexpected_contact_s"] <= 0.01
+    # Declared, every force is seen all through the lift; the cuffs' points searched instead,
+    # one direction is blind at every reading (a vertical force between trunk and thighs).
+    seen = figures["observability"]
+    assert seen["declared"]["observable_share"] == 1.0
+    assert seen["points_searched"]["observable_share"] == 0.0
+    (blind,) = seen["points_searched"]["unobservable"]
+    assert blind["WAIST_R_S Fz"] > 0.5 and blind["L_HIP_Y_S Fz"] < -0.2
     columns, table = read_timeseries_csv(out / "conditions" / "4kg" / "device_contacts.csv")
     assert columns[0] == "time_s" and "WAIST_R_S_true_fz_N" in columns
     assert np.all(np.isfinite(table))

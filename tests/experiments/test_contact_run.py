@@ -325,6 +325,16 @@ def test_where_the_worn_device_pushes_is_estimated_against_its_straps(tmp_path):
         assert contact["point_declared"] and contact["point_error_median_m"] is None, contact
     header = (out / "contact.csv").read_text().splitlines()[0].split(",")
     assert "device_WAIST_R_S_true_force_x_N" in header
+    # Why the points are declared: with them, the 12 unknowns are all seen on the 15 loaded
+    # rows; with the cuffs' points searched, 16 unknowns leave one blind direction, a vertical
+    # force moved between trunk and thighs (tests/estimation/test_contact_observability.py).
+    seen = summary["device_observability"]
+    assert seen["declared"]["rank"] == 12 and seen["declared"]["observable_share"] == 1.0
+    searched = seen["points_searched"]
+    assert (searched["unknowns"], searched["rank"], searched["loaded_rows"]) == (16, 15, 15)
+    assert searched["observable_share"] == 0.0
+    (blind,) = searched["unobservable"]
+    assert blind["WAIST_R_S Fz"] > 0.5 and blind["R_HIP_Y_S Fz"] < -0.3
 
 
 @pytest.mark.slow

@@ -37,6 +37,7 @@ from exobench.experiments.contact_run import (
     device_contact_truths,
     nominal_joint_drives,
 )
+from exobench.experiments.device_observability import device_observability
 from exobench.experiments.scenario import ScenarioRun
 from exobench.experiments.sensor_table import sensors_from_row
 from exobench.robot.model import RobotModel
@@ -138,9 +139,14 @@ def estimate_device_contacts(
         names += [f"{attachment.link}_true_f{x}_N" for x in "xyz"]
     table.append(unexpected.astype(float))
     names.append("unexpected_contact")
+    # Whether the points could have been searched for instead (docs/contact.md).
+    observability = device_observability(
+        robot, attachments, placed, times, [state.q for state in states], weights
+    )
     return {
         "attachments": [a.link for a in attachments],
         "contacts": contacts,
+        **({"observability": observability} if observability is not None else {}),
         "unexpected_contact_s": float(np.sum(unexpected) * period),
         "longest_unexpected_contact_s": _longest(unexpected) * period,
         "columns": names,

@@ -42,7 +42,9 @@ from exobench.estimation.contact.contact_estimator import (
 from exobench.estimation.contact.contact_link import calibrate_joint_thresholds
 from exobench.estimation.contact.contact_point import LinkMeshes
 from exobench.estimation.contact.joint_drives import JointDrives
+from exobench.estimation.contact.multi_contact import residual_weights
 from exobench.experiments.contact_monitor import ContactMonitor
+from exobench.experiments.device_observability import device_observability
 from exobench.experiments.posture_recorder import PostureRecorder, every
 from exobench.experiments.run_figures import SnapshotFigures
 from exobench.experiments.scenario import FixedPlan, Scenario, hold_posture, run_scenario
@@ -853,6 +855,21 @@ def run_contact(
             "fell": run.fall().fell,
             **figures,
         }
+        attachments = device_attachments(run.plant.scene.devices)
+        observability = (
+            device_observability(
+                robot,
+                attachments,
+                truths,
+                times,
+                [e.q for e in estimates],
+                residual_weights(config.estimator.multi, thresholds),
+            )
+            if attachments
+            else None
+        )
+        if observability is not None:
+            summary["device_observability"] = observability
         write_resolved_config(folder / "config.yaml", config)
         write_contact_table(folder / "contact.csv", estimates, truths, on_N)
         lines = ["joint,threshold_Nm"] + [

@@ -23,6 +23,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
+from exobench.errors import RobotModelError
 from exobench.estimation.contact.attachment_forces import DeclaredAttachment
 from exobench.estimation.contact.contact_point import LinkMeshes
 from exobench.estimation.contact.observability import (
@@ -39,21 +40,22 @@ READINGS_JUDGED = 40
 
 
 def anchor_normal(
-    robot: RobotModel, meshes: LinkMeshes, link: str, anchor: FloatArray
+    robot: RobotModel, meshes: LinkMeshes | None, link: str, anchor: FloatArray
 ) -> FloatArray:
     """The outward normal of ``link``'s mesh nearest an anchor, in the link's joint frame.
 
     Args:
         robot: The robot model.
-        meshes: Its link meshes.
+        meshes: Its link meshes (None: the robot has none).
         link: The link (its frame's name).
         anchor: The anchor in the link's frame [m].
 
     Returns:
-        The unit normal (joint frame); the link frame's x axis where the link has no mesh.
+        The unit normal (joint frame); the link frame's x axis where the link has no mesh
+        (the rank does not hang on the tangent plane's exact tilt).
     """
     frame = robot.pinocchio.frames[robot.frame_id(link)]
-    mesh = meshes.joint_mesh(int(frame.parentJoint))
+    mesh = meshes.joint_mesh(int(frame.parentJoint)) if meshes is not None else None
     if mesh is None:
         return np.asarray(frame.placement.rotation[:, 0], dtype=float)
     point = frame.placement.act(np.asarray(anchor, dtype=float))
@@ -86,19 +88,27 @@ def device_observability(
     anchors_by_link = {
         a.link: [np.asarray(p, dtype=float) for p in a.anchors_m] for a in attachments
     }
-    by_link = {
-        truth.link: truth
-        for truth in truths
-        if truth.link in anchors_by_link and truth.supported is not None
-    }
-    if not by_link:
+    # Per link: the forces of every device holding it summed, their points averaged.
+    forces: dict[str, FloatArray] = {}
+    points: dict[str, list[FloatArray]] = {}
+    supported: list[NDArray[np.bool_]] = []
+    for truth in truths:
+        if truth.link not in anchors_by_link or truth.supported is None:
+            continue
+        forces[truth.link] = forces.get(truth.link, 0.0) + np.asarray(truth.force_N, float)
+        points.setdefault(truth.link, []).append(np.asarray(truth.point_m, dtype=float))
+        supported.append(np.asarray(truth.supported, dtype=bool))
+    if not forces:
         return None
-    held = np.flatnonzero(np.logical_and.reduce([t.supported for t in by_link.values()]))
+    held = np.flatnonzero(np.logical_and.reduce(supported))
     if held.size == 0:
         return None
     spread = np.linspace(0, held.size - 1, min(READINGS_JUDGED, held.size)).round()
     picked = held[np.unique(spread.astype(int))]
-    meshes = LinkMeshes(robot)
+    try:
+        meshes: LinkMeshes | None = LinkMeshes(robot)
+    except RobotModelError:
+        meshes = None  # a description without visual meshes: each link's x axis stands in
     model, data = robot.pinocchio, robot.create_data()
     normals = {
         link: anchor_normal(robot, meshes, link, anchors[0])
@@ -111,13 +121,13 @@ def device_observability(
         pin.forwardKinematics(model, data, q)
         pin.updateFramePlacements(model, data)
         declared, searched = [], []
-        for link, truth in by_link.items():
+        for link, force in forces.items():
             several = len(anchors_by_link[link]) > 1
             contact = ContactUnknowns(
                 name=link,
                 link=link,
-                point_m=np.asarray(truth.point_m[k], dtype=float),
-                force_N=np.asarray(truth.force_N[k], dtype=float),
+                point_m=np.mean([p[k] for p in points[link]], axis=0),
+                force_N=force[k],
                 moment=several,
             )
             declared.append(contact)

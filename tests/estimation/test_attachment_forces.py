@@ -6,45 +6,20 @@ come back as each attachment's net force and moment."""
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
 import pytest
 
 from exobench.errors import InvalidParameterError
 from exobench.estimation.contact.attachment_forces import DeclaredAttachment, attachment_forces
-from exobench.robot.standing_posture import solve_standing_posture
+from tests.estimation.virtual_work import generalized_force, scrambled_posture, world_point
 
 TRUNK_ANCHORS = ((-0.12, 0.08, 0.25), (-0.12, -0.08, 0.25), (-0.10, 0.0, 0.05))
 CUFF_ANCHOR = ((0.07, 0.0, -0.18),)
 PROBE_POINT = (0.0, 0.05, -0.1)  # in the left forearm's frame
 
 
-def _world(robot, data, q, link, local):
-    pin.framesForwardKinematics(robot.pinocchio, data, q)
-    return np.asarray(data.oMf[robot.frame_id(link)].act(np.asarray(local, dtype=float)))
-
-
-def _generalized_force(robot, q, forces, step=1e-6):
-    """``Σ J_pᵀ F`` by virtual work: each velocity coordinate nudged, the points' motion."""
-    model, data = robot.pinocchio, robot.create_data()
-    tau = np.zeros(model.nv)
-    for i in range(model.nv):
-        dv = np.zeros(model.nv)
-        dv[i] = step
-        ahead, behind = pin.integrate(model, q, dv), pin.integrate(model, q, -dv)
-        for link, local, force in forces:
-            motion = _world(robot, data, ahead, link, local) - _world(
-                robot, data, behind, link, local
-            )
-            tau[i] += force @ motion / (2 * step)
-    return tau
-
-
 @pytest.fixture(scope="module")
 def bent(jvrc):
-    rng = np.random.default_rng(5)
-    q = solve_standing_posture(jvrc).q.copy()
-    q[7:] += rng.uniform(-0.2, 0.2, jvrc.n_joints)
-    return q
+    return scrambled_posture(jvrc, 5)
 
 
 def test_a_frames_wrench_and_a_cuffs_force_come_back_beside_a_probes_push(jvrc, bent):
@@ -57,9 +32,9 @@ def test_a_frames_wrench_and_a_cuffs_force_come_back_beside_a_probes_push(jvrc, 
         ("R_HIP_Y_S", CUFF_ANCHOR[0], cuff_force),
         ("L_ELBOW_P_S", PROBE_POINT, probe_force),
     ]
-    residual = _generalized_force(jvrc, bent, applied)
+    residual = generalized_force(jvrc, bent, applied)
     data = jvrc.create_data()
-    probe_world = _world(jvrc, data, bent, "L_ELBOW_P_S", PROBE_POINT)
+    probe_world = world_point(jvrc, data, bent, "L_ELBOW_P_S", PROBE_POINT)
     weights = np.concatenate([np.full(3, 1.0), np.full(3, 1 / 0.3), np.full(jvrc.n_joints, 4.0)])
     frame = DeclaredAttachment(link="WAIST_R_S", anchors_m=TRUNK_ANCHORS)
     cuff = DeclaredAttachment(link="R_HIP_Y_S", anchors_m=CUFF_ANCHOR)
@@ -71,7 +46,7 @@ def test_a_frames_wrench_and_a_cuffs_force_come_back_beside_a_probes_push(jvrc, 
     trunk, thigh = fit.forces
     # The three forces explain the whole residual.
     np.testing.assert_allclose(fit.explained, residual, atol=1e-6)
-    anchors = [_world(jvrc, data, bent, "WAIST_R_S", a) for a in TRUNK_ANCHORS]
+    anchors = [world_point(jvrc, data, bent, "WAIST_R_S", a) for a in TRUNK_ANCHORS]
     np.testing.assert_allclose(trunk.point_m, np.mean(anchors, axis=0), atol=1e-12)
     np.testing.assert_allclose(trunk.force_N, np.sum(trunk_forces, axis=0), atol=1e-5)
     moment = sum(np.cross(a - trunk.point_m, f) for a, f in zip(anchors, trunk_forces, strict=True))
@@ -86,7 +61,7 @@ def test_a_frame_taken_for_one_force_splits_the_forces_wrongly(jvrc, bent):
     straps = [np.array([80.0, 0.0, 40.0]), np.array([80.0, 0.0, 40.0]), np.array([0, 0, -60.0])]
     cuff_force = np.array([-60.0, 0.0, -30.0])
     applied = [("WAIST_R_S", a, f) for a, f in zip(TRUNK_ANCHORS, straps, strict=True)]
-    residual = _generalized_force(jvrc, bent, [*applied, ("R_HIP_Y_S", CUFF_ANCHOR[0], cuff_force)])
+    residual = generalized_force(jvrc, bent, [*applied, ("R_HIP_Y_S", CUFF_ANCHOR[0], cuff_force)])
     weights = np.ones(jvrc.nv)
     data = jvrc.create_data()
     cuff = DeclaredAttachment(link="R_HIP_Y_S", anchors_m=CUFF_ANCHOR)

@@ -6,7 +6,6 @@ they hide, and the lumbar device's arrangement against the count of its loaded r
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
 import pytest
 
 from exobench.errors import InvalidParameterError
@@ -18,55 +17,30 @@ from exobench.estimation.contact.observability import (
 )
 from exobench.estimation.contact.surface_samples import tangent_basis
 from exobench.experiments.contact_run import _bent
-from exobench.robot.standing_posture import solve_standing_posture
+from tests.estimation.virtual_work import generalized_force, scrambled_posture, world_point
 
 # JVRC-1's fitted lumbar device: the back frame's three straps on the trunk, a cuff per thigh.
 TRUNK_ANCHORS = ((-0.095, -0.12, 0.32), (-0.095, 0.12, 0.32), (-0.095, 0.0, 0.08))
 CUFF_ANCHOR = (0.085, 0.0, -0.2)
 
 
-def _world(robot, data, q, link, local):
-    pin.framesForwardKinematics(robot.pinocchio, data, q)
-    return np.asarray(data.oMf[robot.frame_id(link)].act(np.asarray(local, dtype=float)))
-
-
-def _rotation(robot, data, q, link):
-    pin.framesForwardKinematics(robot.pinocchio, data, q)
-    return np.array(data.oMf[robot.frame_id(link)].rotation)  # a copy: data is reused
-
-
-def _virtual_work(robot, q, link, local, force, moment, step=1e-6):
-    """``J_pᵀ F + J_ωᵀ M`` by virtual work: each velocity coordinate nudged either way."""
-    model, data = robot.pinocchio, robot.create_data()
-    tau = np.zeros(model.nv)
-    for i in range(model.nv):
-        dv = np.zeros(model.nv)
-        dv[i] = step
-        ahead, behind = pin.integrate(model, q, dv), pin.integrate(model, q, -dv)
-        motion = _world(robot, data, ahead, link, local) - _world(robot, data, behind, link, local)
-        turn = pin.log3(
-            _rotation(robot, data, ahead, link) @ _rotation(robot, data, behind, link).T
-        )
-        tau[i] = (force @ motion + moment @ turn) / (2 * step)
-    return tau
+def _virtual_work(robot, q, link, local, force, moment):
+    return generalized_force(robot, q, [(link, local, force)], [(link, moment)])
 
 
 @pytest.fixture(scope="module")
 def posture(jvrc):
-    rng = np.random.default_rng(11)
-    q = solve_standing_posture(jvrc).q.copy()
-    q[7:] += rng.uniform(-0.2, 0.2, jvrc.n_joints)
-    return q
+    return scrambled_posture(jvrc, 11)
 
 
 def test_every_column_is_the_virtual_work_of_its_unknown(jvrc, posture):
     model, data = jvrc.pinocchio, jvrc.create_data()
     rng = np.random.default_rng(3)
     cuff_local = np.array(CUFF_ANCHOR)
-    cuff_point = _world(jvrc, data, posture, "R_HIP_Y_S", cuff_local)
+    cuff_point = world_point(jvrc, data, posture, "R_HIP_Y_S", cuff_local)
     cuff_force = rng.normal(0.0, 80.0, 3)
     normal = rng.normal(size=3)
-    trunk_point = _world(jvrc, data, posture, "WAIST_R_S", np.mean(TRUNK_ANCHORS, axis=0))
+    trunk_point = world_point(jvrc, data, posture, "WAIST_R_S", np.mean(TRUNK_ANCHORS, axis=0))
     contacts = [
         ContactUnknowns("frame", "WAIST_R_S", trunk_point, rng.normal(size=3), moment=True),
         ContactUnknowns("cuff", "R_HIP_Y_S", cuff_point, cuff_force, surface_normal=normal),
@@ -109,8 +83,8 @@ def test_every_column_is_the_virtual_work_of_its_unknown(jvrc, posture):
 
 def test_two_forces_on_one_link_hide_their_squeeze_along_the_line_between_them(jvrc, posture):
     data = jvrc.create_data()
-    first = _world(jvrc, data, posture, "PELVIS_S", (0.1, 0.05, 0.0))
-    second = _world(jvrc, data, posture, "PELVIS_S", (-0.1, -0.05, 0.1))
+    first = world_point(jvrc, data, posture, "PELVIS_S", (0.1, 0.05, 0.0))
+    second = world_point(jvrc, data, posture, "PELVIS_S", (-0.1, -0.05, 0.1))
     contacts = [
         ContactUnknowns("a", "PELVIS_S", first, np.zeros(3)),
         ContactUnknowns("b", "PELVIS_S", second, np.zeros(3)),
@@ -130,12 +104,12 @@ def test_two_forces_on_one_link_hide_their_squeeze_along_the_line_between_them(j
 def test_the_lumbar_device_is_seen_declared_and_blind_in_height_with_its_points_searched(jvrc):
     q = _bent(jvrc).initial_q
     data = jvrc.create_data()
-    trunk_point = _world(jvrc, data, q, "WAIST_R_S", np.mean(TRUNK_ANCHORS, axis=0))
+    trunk_point = world_point(jvrc, data, q, "WAIST_R_S", np.mean(TRUNK_ANCHORS, axis=0))
     declared = [ContactUnknowns("frame", "WAIST_R_S", trunk_point, np.zeros(3), moment=True)]
     searched = list(declared)
     for side in ("R", "L"):
         link = f"{side}_HIP_Y_S"
-        point = _world(jvrc, data, q, link, CUFF_ANCHOR)
+        point = world_point(jvrc, data, q, link, CUFF_ANCHOR)
         # A cuff pushes the front of its thigh backwards: along minus the thigh's x axis.
         inward = -data.oMf[jvrc.frame_id(link)].rotation[:, 0]
         declared.append(ContactUnknowns(side, link, point, 130.0 * inward))

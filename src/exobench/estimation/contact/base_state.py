@@ -24,6 +24,7 @@ floor between the soles.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -79,11 +80,25 @@ class BaseState:
 
 def _align(a: FloatArray, b: FloatArray) -> FloatArray:
     """The smallest rotation that turns unit vector ``a`` onto unit vector ``b``."""
-    axis = pin.skew(a) @ b  # a × b (numpy.cross costs tens of µs on 3-vectors)
-    s, c = float(np.linalg.norm(axis)), float(np.dot(a, b))
+    # On Python floats: NumPy's calls on 3-vectors cost microseconds each, every reading.
+    (ax, ay, az), (bx, by, bz) = a.tolist(), b.tolist()
+    axis = (ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx)  # a × b
+    s = math.sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2])
+    c = ax * bx + ay * by + az * bz
     if s < 1e-12:
         return np.eye(3) if c > 0 else np.asarray(pin.exp3(np.array([np.pi, 0.0, 0.0])))
-    return np.asarray(pin.exp3(axis / s * np.arctan2(s, c)))
+    angle = math.atan2(s, c) / s
+    return np.asarray(pin.exp3(np.array(axis) * angle))
+
+
+def _load_mean(loads: dict[str, float], values: dict[str, FloatArray], total: float) -> FloatArray:
+    """``Σ load · value / Σ load`` over the stance soles, summed in their order."""
+    mean = None
+    for side, load in loads.items():
+        term = load * values[side]
+        mean = term if mean is None else mean + term
+    assert mean is not None
+    return np.asarray(mean / total)
 
 
 class BaseStateEstimator:
@@ -118,19 +133,27 @@ class BaseStateEstimator:
         self._accelerometer_velocity = np.zeros(3)
         self.soles = {side: robot.frame_id(f"{side}_sole") for side in robot.soles}
         self.weight_N = robot.total_mass_kg * G
+        self._stance_N = self.config.stance_share * self.weight_N
         self.rotation = np.eye(3)
         self.anchors: dict[str, FloatArray] = {}
         self.state = BaseState(pin.neutral(model), np.zeros(model.nv), ())
         self._time_s = 0.0
+        self._q = self.robot.configuration(np.zeros(robot.n_joints))
+        self._v = np.zeros(model.nv)
 
     def _relative_soles(
         self, joints: FloatArray, velocities: FloatArray
     ) -> dict[str, tuple[FloatArray, FloatArray]]:
         """Each sole's position [m] and linear velocity [m/s] relative to the base, base axes."""
         model, data = self.robot.pinocchio, self.data
-        q = self.robot.configuration(joints)
-        v = np.zeros(model.nv)
-        v[6:] = velocities
+        if joints.shape != velocities.shape or joints.shape != (self.robot.n_joints,):
+            raise RobotModelError(
+                f"expected {self.robot.n_joints} joint positions and velocities, got shapes "
+                f"{joints.shape} and {velocities.shape}"
+            )
+        q, v = self._q, self._v  # the base at the origin, at rest: only the joints change
+        q[model.nq - joints.size :] = joints
+        v[model.nv - velocities.size :] = velocities
         pin.forwardKinematics(model, data, q, v)
         out = {}
         for side, frame in self.soles.items():
@@ -142,11 +165,14 @@ class BaseStateEstimator:
         return out
 
     def _stance(self, sensors: Sensors) -> dict[str, float]:
-        loads = {side: float(w.force_N[2]) for side, w in sensors.foot_wrenches.items()}
-        threshold = self.config.stance_share * self.weight_N
-        return {
-            side: load for side, load in loads.items() if load > threshold and side in self.soles
-        }
+        """The soles carrying more than the stance share of the weight: their loads [N]."""
+        threshold = self._stance_N
+        stance = {}
+        for side, wrench in sensors.foot_wrenches.items():
+            load = float(wrench.force_N[2])
+            if load > threshold and side in self.soles:
+                stance[side] = load
+        return stance
 
     def reset(self, sensors: Sensors) -> BaseState:
         """Set the world from the first reading: gravity down, yaw 0, origin between the soles."""
@@ -177,12 +203,8 @@ class BaseStateEstimator:
         stance = self._stance(sensors)
         if stance:
             total = sum(stance.values())
-            linear = (
-                sum(
-                    load * (-spin @ soles[side][0] - soles[side][1])
-                    for side, load in stance.items()
-                )
-                / total
+            linear = _load_mean(
+                stance, {side: -spin @ soles[side][0] - soles[side][1] for side in stance}, total
             )
         else:  # in the air (a fall): no leg to tell the velocity
             linear = self.state.v[:3].copy()
@@ -192,7 +214,7 @@ class BaseStateEstimator:
         if c.remove_acceleration and stance and dt > 0:
             specific = specific - rotation.T @ ((point - self._accelerometer_velocity) / dt)
         self._accelerometer_velocity = point
-        norm = float(np.linalg.norm(specific))
+        norm = math.sqrt(float(specific @ specific))  # np.linalg.norm's own sum, sooner
         if 0.5 * G < norm < 1.5 * G and c.attitude_gain_per_s > 0:
             # Turn the measured up (world axes) a share of the way onto the vertical.
             measured = rotation @ (specific / norm)
@@ -201,12 +223,10 @@ class BaseStateEstimator:
             rotation = np.asarray(pin.exp3(share * pin.log3(correction))) @ rotation
         self.rotation = rotation
         if stance:
-            position = (
-                sum(
-                    load * (self.anchors[side] - rotation @ soles[side][0])
-                    for side, load in stance.items()
-                )
-                / total
+            position = _load_mean(
+                stance,
+                {side: self.anchors[side] - rotation @ soles[side][0] for side in stance},
+                total,
             )
         else:  # keep the last position
             position = self.state.q[:3].copy()
@@ -226,14 +246,10 @@ class BaseStateEstimator:
         stance: tuple[str, ...],
         omega: FloatArray | None = None,
     ) -> BaseState:
-        model = self.robot.pinocchio
         quaternion = pin.Quaternion(self.rotation).coeffs()
-        q = self.robot.configuration(
-            np.asarray(sensors.joint_positions_rad, dtype=float), position, quaternion
-        )
-        v = np.zeros(model.nv)
-        v[:3] = linear
-        v[3:6] = omega if omega is not None else np.zeros(3)
-        v[6:] = sensors.joint_velocities_rad_s
+        # What `RobotModel.configuration` assembles (the readings' shapes checked by the soles').
+        q = np.concatenate([position, quaternion, sensors.joint_positions_rad])
+        spin = omega if omega is not None else np.zeros(3)
+        v = np.concatenate([linear, spin, sensors.joint_velocities_rad_s])
         self.state = BaseState(q, v, stance)
         return self.state

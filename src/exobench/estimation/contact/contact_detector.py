@@ -9,6 +9,7 @@ switches on above ``on_N`` held for ``on_s`` and off below ``off_N`` held for ``
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -77,7 +78,8 @@ class ContactDetector:
     def step(self, time_s: float, force_N: FloatArray) -> ContactDetection:
         """Take the base's external force at ``time_s``; whether a contact is on."""
         c = self.config
-        strength = float(np.linalg.norm(force_N))
+        force_N = np.asarray(force_N, dtype=float)
+        strength = math.sqrt(float(force_N @ force_N))  # np.linalg.norm's own sum, sooner
         crossing = strength < c.off_N if self.in_contact else strength > c.on_N
         if not crossing:
             self._since = None
@@ -86,4 +88,4 @@ class ContactDetector:
             if time_s - self._since >= (c.off_s if self.in_contact else c.on_s):
                 self.in_contact = not self.in_contact
                 self._since = None
-        return ContactDetection(self.in_contact, np.asarray(force_N, dtype=float), strength)
+        return ContactDetection(self.in_contact, force_N, strength)

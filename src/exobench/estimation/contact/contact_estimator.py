@@ -269,7 +269,8 @@ class ContactEstimator:
         force, _ = self.observer.base_wrench_world(state.q)
         was_on = self.detector.in_contact
         detection = self.detector.step(sensors.time_s, force)
-        speed = float(np.max(np.abs(state.v[self.robot.base_dofs :]), initial=0.0))
+        joint_speeds = np.abs(state.v[self.robot.base_dofs :])
+        speed = float(joint_speeds.max()) if joint_speeds.size else 0.0
         located = self._smoothed(
             residual, sensors.time_s, detection.in_contact and not was_on, speed
         )

@@ -69,6 +69,8 @@ class GeneralizedMomentumObserver:
         self._momentum = np.zeros(model.nv)
         self._input = np.zeros(model.nv)
         self._time_s = 0.0
+        self._wrench = np.zeros(6)  # a foot's wrench, force then moment (reused)
+        self._rest = np.zeros(model.nv)
 
     def _terms(
         self, q: FloatArray, v: FloatArray, sensors: Sensors
@@ -77,7 +79,7 @@ class GeneralizedMomentumObserver:
         model, data = self.robot.pinocchio, self.data
         gravity = np.array(pin.computeGeneralizedGravity(model, data, q))
         # M v without forming M: RNEA at zero velocity with v as the acceleration is M v + g.
-        momentum = np.array(pin.rnea(model, data, q, np.zeros(model.nv), v)) - gravity
+        momentum = np.array(pin.rnea(model, data, q, self._rest, v)) - gravity
         joints = self.robot.base_dofs
         velocities = v[joints:]
         momentum[joints:] += self.drives.armature_kgm2 * velocities
@@ -86,12 +88,14 @@ class GeneralizedMomentumObserver:
         u[joints:] += sensors.joint_torques_Nm - self.drives.viscous_Nms_per_rad * velocities
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
+        spatial = self._wrench
         for side, frame in self.sensor_frames.items():
             wrench = sensors.foot_wrenches.get(side)
             if wrench is None:
                 continue
             jacobian = pin.getFrameJacobian(model, data, frame, pin.ReferenceFrame.LOCAL)
-            u += jacobian.T @ np.concatenate([wrench.force_N, wrench.moment_Nm])
+            spatial[:3], spatial[3:] = wrench.force_N, wrench.moment_Nm
+            u += jacobian.T @ spatial
         return momentum, u
 
     def reset(self, q: FloatArray, v: FloatArray, sensors: Sensors) -> FloatArray:

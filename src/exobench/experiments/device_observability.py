@@ -24,6 +24,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from exobench.errors import RobotModelError
+from exobench.estimation.contact.attachment_assignment import anchor_normal
 from exobench.estimation.contact.attachment_forces import DeclaredAttachment
 from exobench.estimation.contact.contact_point import LinkMeshes
 from exobench.estimation.contact.observability import (
@@ -37,30 +38,6 @@ FloatArray = NDArray[np.float64]
 
 READINGS_JUDGED = 40
 """How many readings of the supported hold are judged, evenly spread [-]."""
-
-
-def anchor_normal(
-    robot: RobotModel, meshes: LinkMeshes | None, link: str, anchor: FloatArray
-) -> FloatArray:
-    """The outward normal of ``link``'s mesh nearest an anchor, in the link's joint frame.
-
-    Args:
-        robot: The robot model.
-        meshes: Its link meshes (None: the robot has none).
-        link: The link (its frame's name).
-        anchor: The anchor in the link's frame [m].
-
-    Returns:
-        The unit normal (joint frame); the link frame's x axis where the link has no mesh
-        (the rank does not hang on the tangent plane's exact tilt).
-    """
-    frame = robot.pinocchio.frames[robot.frame_id(link)]
-    mesh = meshes.joint_mesh(int(frame.parentJoint)) if meshes is not None else None
-    if mesh is None:
-        return np.asarray(frame.placement.rotation[:, 0], dtype=float)
-    point = frame.placement.act(np.asarray(anchor, dtype=float))
-    _, _, triangle = mesh.nearest.on_surface(point[None])
-    return np.asarray(mesh.face_normals[int(triangle[0])], dtype=float)
 
 
 def device_observability(

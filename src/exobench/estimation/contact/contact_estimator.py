@@ -11,14 +11,15 @@ apart (the base force is only their sum).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 from pydantic import Field, model_validator
 
-from exobench.estimation.contact.attachment_forces import DeclaredAttachment, attachment_forces
+from exobench.estimation.contact.attachment_assignment import anchor_normal, assign_attachments
+from exobench.estimation.contact.attachment_forces import DeclaredAttachment
 from exobench.estimation.contact.base_state import BaseStateConfig, BaseStateEstimator
 from exobench.estimation.contact.contact_detector import ContactDetector, ContactDetectorConfig
 from exobench.estimation.contact.contact_link import ContactLinkSearch
@@ -71,8 +72,11 @@ class ContactEstimatorConfig(StrictConfig):
         attachments: Where a worn device is declared strapped to the robot (its links and
             anchors; ``max_contacts`` above one): a contact found on such a link takes the
             force the joint least squares of every declared attachment and the other contacts
-            gives it (`attachment_forces`), at the attachment's anchors; the links are still
-            the search's.
+            gives it (`attachment_forces`), at the attachment's anchors; the links are the
+            search's, but for a contact found above or below a declared link no contact is on
+            that the attachment explains as well (`assign_attachments`).
+        attachment_slack: How much more of the whitened residual (each row's unit its own
+            noise) such a move may leave [-].
     """
 
     observer_gain_per_s: float = Field(default=150.0, gt=0.0, le=1000.0)
@@ -88,6 +92,7 @@ class ContactEstimatorConfig(StrictConfig):
     alike_ratio: float = Field(default=3.0, ge=1.0)
     multi: MultiContactConfig = MultiContactConfig()
     attachments: tuple[DeclaredAttachment, ...] = ()
+    attachment_slack: float = Field(default=1.0, ge=0.0)
 
     @model_validator(mode="after")
     def _attachments_need_several_contacts(self) -> ContactEstimatorConfig:
@@ -234,8 +239,11 @@ class ContactEstimator:
                 c.multi.model_copy(update={"max_contacts": c.max_contacts}),
             )
         self.data = robot.create_data()
-        for attachment in c.attachments:
-            robot.frame_id(attachment.link)  # an unknown link is refused now, not mid-run
+        # Each declared link's normal at its anchors (an unknown link is refused now).
+        self._attachment_normals = {
+            a.link: anchor_normal(robot, self.meshes, a.link, np.mean(a.anchors_m, axis=0))
+            for a in c.attachments
+        }
         self._located = np.zeros(robot.pinocchio.nv)
         self._time_s = 0.0
 
@@ -359,25 +367,20 @@ class ContactEstimator:
     def _with_attachments(
         self, q: FloatArray, located: FloatArray, contacts: tuple[LocatedContact, ...]
     ) -> tuple[LocatedContact, ...]:
-        """The contacts on declared attachments' links with the attachments' forces."""
+        """The contacts on declared attachments' links with the attachments' forces.
+
+        A contact the residual cannot tell from a declared link it is above or below moves
+        there (`assign_attachments`).
+        """
         assert self.tracker is not None
-        declared = {a.link for a in self.config.attachments}
-        others = [(c.link, c.point_m) for c in contacts if c.link not in declared]
-        found = attachment_forces(
+        return assign_attachments(
             self.robot,
             self.data,
             q,
             located,
             self.tracker.weights,
             self.config.attachments,
-            others,
-        ).forces
-        by_link = {f.link: f for f in found}
-        held = [
-            c
-            if c.link not in by_link
-            else replace(c, point_m=by_link[c.link].point_m, force_N=by_link[c.link].force_N)
-            for c in contacts
-        ]
-        held.sort(key=lambda c: -float(np.linalg.norm(c.force_N)))
-        return tuple(held)
+            contacts,
+            self._attachment_normals,
+            self.config.attachment_slack,
+        )

@@ -126,6 +126,18 @@ class LinkMeshes:
             self._meshes[joint] = cast(trimesh.Trimesh | None, joined)
         return self._meshes[joint]
 
+    def normal_near(self, joint: int, point: FloatArray) -> FloatArray | None:
+        """The outward normal of the joint's mesh where it is nearest ``point`` (joint frame).
+
+        Returns:
+            The unit normal, or None where the joint carries no mesh.
+        """
+        mesh = self.joint_mesh(joint)
+        if mesh is None:
+            return None
+        _, _, triangle = mesh.nearest.on_surface(np.asarray(point, dtype=float)[None])
+        return np.asarray(mesh.face_normals[int(triangle[0])], dtype=float)
+
     def joint_triangles(self, joint: int) -> MeshTriangles | None:
         """`joint_mesh`'s triangles and normals as `mesh_crossings` takes them (kept)."""
         if joint not in self._triangles:

@@ -236,6 +236,8 @@ def _evaluate(config: Any, out: Path, args: argparse.Namespace) -> int:
         contacts = condition.facts.device_contacts
         if contacts is not None:
             print(f"  device's contacts: {_device_contacts_line(contacts)}")
+            if "searched_other_contact_s" in contacts:
+                print(f"  device's contacts, links searched: {_searched_line(contacts)}")
             if "observability" in contacts:
                 seen = contacts["observability"]["points_searched"]
                 print(f"  {_observability_line('points searched', seen)}")
@@ -256,6 +258,19 @@ def _device_contacts_line(contacts: dict[str, Any]) -> str:
     return (
         f"force off over the supported hold (median) {forces}; another contact found for "
         f"{_shown(contacts['unexpected_contact_s'], 1000, 'ms', 0)}"
+    )
+
+
+def _searched_line(contacts: dict[str, Any]) -> str:
+    """The search's links over the supported hold (`searched_contacts`) in one line."""
+    links = ", ".join(
+        f"{c['link']} found {_shown(c['searched_link_accuracy'], 100, '%', 0)} "
+        f"({_shown(c['searched_force_error_share'], 100, '%', 1)} off)"
+        for c in contacts["contacts"]
+    )
+    return (
+        f"over the supported hold {links}; a contact elsewhere for "
+        f"{_shown(contacts['searched_other_contact_s'], 1000, 'ms', 0)}"
     )
 
 

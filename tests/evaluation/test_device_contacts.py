@@ -24,6 +24,7 @@ def test_the_devices_forces_in_step_1_are_measured_and_nothing_else_is_found(tmp
         conditions=(ConditionConfig(name="4kg", load_kg=4.0),),
         render=False,
         device_contacts=True,
+        device_contacts_search=True,
     )
     out = tmp_path / "evaluation"
     run_evaluation(config, out, show_progress=False, workers=1, report=False)
@@ -46,9 +47,22 @@ def test_the_devices_forces_in_step_1_are_measured_and_nothing_else_is_found(tmp
     assert seen["points_searched"]["observable_share"] == 0.0
     (blind,) = seen["points_searched"]["unobservable"]
     assert blind["WAIST_R_S Fz"] > 0.5 and blind["L_HIP_Y_S Fz"] < -0.2
+    # The links found by the search as well (the declaration deciding what the residual
+    # cannot tell, `assign_attachments`): measured 100 % of the supported hold, 0.4-0.5 % off.
+    for contact in figures["contacts"]:
+        assert contact["searched_link_accuracy"] >= 0.9, contact
+        assert contact["searched_force_error_share"] <= 0.1, contact
+    assert figures["searched_other_contact_s"] <= 0.01
     columns, table = read_timeseries_csv(out / "conditions" / "4kg" / "device_contacts.csv")
     assert columns[0] == "time_s" and "WAIST_R_S_true_fz_N" in columns
-    assert np.all(np.isfinite(table))
+    assert "R_HIP_Y_S_searched_found" in columns and "searched_other_contact" in columns
+    # A searched force is NaN only where the search has no contact on its link.
+    for link in figures["attachments"]:
+        found = table[:, columns.index(f"{link}_searched_found")] > 0.5
+        searched = table[:, columns.index(f"{link}_searched_fx_N")]
+        assert np.all(np.isfinite(searched[found])) and np.all(np.isnan(searched[~found]))
+    fitted = [i for i, c in enumerate(columns) if "searched" not in c]
+    assert np.all(np.isfinite(table[:, fitted]))
 
 
 def test_a_device_that_touches_nowhere_is_skipped_with_the_reason():
@@ -63,3 +77,17 @@ def test_a_device_that_touches_nowhere_is_skipped_with_the_reason():
 def test_the_estimate_is_refused_for_a_robot_on_a_stand():
     with pytest.raises(ValueError, match="standing on its soles"):
         EvaluationConfig(device_contacts=True, sim=SimConfig(fixed_base=True))
+
+
+def test_the_search_is_refused_without_the_device_contacts(tmp_path, capsys):
+    from exobench.cli import main
+
+    with pytest.raises(ValueError, match="device_contacts_search needs device_contacts"):
+        EvaluationConfig(device_contacts_search=True)
+    config = tmp_path / "bad.yaml"
+    config.write_text("device_contacts_search: true\n", encoding="utf-8")
+    out = tmp_path / "run"
+    assert main(["evaluate", str(config), "--out", str(out)]) == 2
+    said = capsys.readouterr().err.strip().splitlines()
+    assert len(said) == 1 and "device_contacts" in said[0]
+    assert not out.exists()

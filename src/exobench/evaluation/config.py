@@ -75,6 +75,11 @@ class EvaluationConfig(StrictConfig):
             in step 1, from the robot's sensors alone (`estimate_device_contacts`):
             ``device_contacts.json`` and ``.csv`` in each condition's folder, the headline in
             the summary.
+        device_contacts_search: With ``device_contacts``, also run the whole contact
+            estimator on step 1's readings, the device declared but its links found by the
+            search (`assign_attachments`): each link's share of the supported hold found and
+            the forces found there, any other contact found (about 20 s of a core per
+            condition).
     """
 
     device: DeviceConfig = Field(default_factory=default_lift_device)
@@ -94,6 +99,7 @@ class EvaluationConfig(StrictConfig):
     sim: SimConfig = SimConfig()
     render: bool = True
     device_contacts: bool = False
+    device_contacts_search: bool = False
 
     @model_validator(mode="after")
     def _unique_conditions(self) -> EvaluationConfig:
@@ -103,6 +109,11 @@ class EvaluationConfig(StrictConfig):
             raise ValueError(
                 "device_contacts needs the robot standing on its soles (sim.fixed_base: false): "
                 "the contact estimator's base state comes from the IMU and the stance legs"
+            )
+        if self.device_contacts_search and not self.device_contacts:
+            raise ValueError(
+                "device_contacts_search needs device_contacts: true (the search is judged "
+                "beside the declared attachments' forces)"
             )
         return self
 

@@ -25,10 +25,14 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from exobench.estimation.contact.attachment_forces import attachment_forces
+from exobench.estimation.contact.attachment_forces import DeclaredAttachment, attachment_forces
 from exobench.estimation.contact.base_state import BaseState, BaseStateEstimator
-from exobench.estimation.contact.contact_detector import ContactDetector
-from exobench.estimation.contact.contact_estimator import ContactEstimatorConfig
+from exobench.estimation.contact.contact_detector import ContactDetector, ContactDetectorConfig
+from exobench.estimation.contact.contact_estimator import (
+    ContactEstimate,
+    ContactEstimator,
+    ContactEstimatorConfig,
+)
 from exobench.estimation.contact.momentum_observer import GeneralizedMomentumObserver
 from exobench.estimation.contact.multi_contact import residual_weights
 from exobench.experiments.contact_run import (
@@ -68,8 +72,36 @@ def _front_end(
     return states, np.array(residuals), table[:, 0].copy()
 
 
+def searched_contacts(
+    robot: RobotModel,
+    sim: SimConfig,
+    table: FloatArray,
+    thresholds: FloatArray,
+    detector: ContactDetectorConfig,
+    attachments: tuple[DeclaredAttachment, ...],
+) -> list[ContactEstimate]:
+    """The whole contact estimator over a run's readings, the attachments declared.
+
+    As on the robot: every reading in turn, three contacts at most, the links the search's
+    (a contact above or below a declared link moved there where the residual cannot tell,
+    `assign_attachments`), the thresholds and the detector a contact-free run's.
+    """
+    settings = SETTINGS.model_copy(update={"detector": detector, "attachments": attachments})
+    estimator = ContactEstimator(
+        robot, thresholds, settings, drives=nominal_joint_drives(robot, sim)
+    )
+    readings = [sensors_from_row(robot, row) for row in table]
+    estimates = [estimator.reset(readings[0])]
+    estimates += [estimator.step(reading) for reading in readings[1:]]
+    return estimates
+
+
 def estimate_device_contacts(
-    robot: RobotModel, sim: SimConfig, step1: ScenarioRun, step2: ScenarioRun
+    robot: RobotModel,
+    sim: SimConfig,
+    step1: ScenarioRun,
+    step2: ScenarioRun,
+    search: bool = False,
 ) -> dict[str, Any]:
     """The device's forces on the robot in step 1, estimated, against their truth.
 
@@ -78,6 +110,8 @@ def estimate_device_contacts(
         sim: The simulated world (the joints' data sheet gives the observer's drives).
         step1: Step 1's run (the device worn, its truth logged).
         step2: The kept replay of step 2 (no device: the contact-free run).
+        search: Also run the whole estimator (`searched_contacts`): each link's share of the
+            supported hold the search finds it, the force found there, any other contact.
 
     Returns:
         ``device_contacts.json``'s figures (``skipped`` with the reason for a device that
@@ -102,6 +136,11 @@ def estimate_device_contacts(
         left = residual - fit.explained
         rotation = pin.Quaternion(state.q[3:7]).toRotationMatrix()
         unexpected[k] = detector.step(float(times[k]), rotation @ left[:3]).in_contact
+    searched = (
+        searched_contacts(robot, sim, step1.series, thresholds, detected, attachments)
+        if search
+        else None
+    )
     # The truth placed by the estimated configurations, as a contact scenario's.
     placed = device_contact_truths(step1, robot, times, [state.q for state in states])
     truths = {t.link: t for t in placed}
@@ -137,8 +176,31 @@ def estimate_device_contacts(
         table += [*forces[a].T, *truth.force_N.T]
         names += [f"{attachment.link}_f{x}_N" for x in "xyz"]
         names += [f"{attachment.link}_true_f{x}_N" for x in "xyz"]
+        if searched is not None:
+            seen, seen_force = _found_on(searched, attachment.link)
+            off = np.linalg.norm(seen_force - truth.force_N, axis=1) / np.maximum(size, 1e-9)
+            hit = held & seen
+            contacts[-1] |= {
+                "searched_link_accuracy": float(np.mean(seen[held])) if held.any() else None,
+                "searched_force_error_share": float(np.median(off[hit])) if hit.any() else None,
+            }
+            table += [seen.astype(float), *seen_force.T]
+            names += [f"{attachment.link}_searched_found"]
+            names += [f"{attachment.link}_searched_f{x}_N" for x in "xyz"]
     table.append(unexpected.astype(float))
     names.append("unexpected_contact")
+    search_figures: dict[str, Any] = {}
+    if searched is not None:
+        declared = {a.link for a in attachments}
+        elsewhere = np.array([any(c.link not in declared for c in e.contacts) for e in searched])
+        search_figures = {
+            "searched_other_contact_s": float(np.sum(elsewhere) * period),
+            "searched_other_links": sorted(
+                {c.link for e in searched for c in e.contacts if c.link not in declared}
+            ),
+        }
+        table.append(elsewhere.astype(float))
+        names.append("searched_other_contact")
     # Whether the points could have been searched for instead (docs/contact.md).
     observability = device_observability(
         robot, attachments, placed, times, [state.q for state in states], weights
@@ -149,9 +211,21 @@ def estimate_device_contacts(
         **({"observability": observability} if observability is not None else {}),
         "unexpected_contact_s": float(np.sum(unexpected) * period),
         "longest_unexpected_contact_s": _longest(unexpected) * period,
+        **search_figures,
         "columns": names,
         "table": np.column_stack(table),
     }
+
+
+def _found_on(estimates: list[ContactEstimate], link: str) -> tuple[NDArray[np.bool_], FloatArray]:
+    """At each reading, whether the search has a contact on ``link``, and its force [N]."""
+    found = np.zeros(len(estimates), dtype=bool)
+    forces = np.full((len(estimates), 3), np.nan)
+    for k, estimate in enumerate(estimates):
+        contact = next((c for c in estimate.contacts if c.link == link), None)
+        if contact is not None:
+            found[k], forces[k] = True, contact.force_N
+    return found, forces
 
 
 def _longest(flags: NDArray[np.bool_]) -> int:

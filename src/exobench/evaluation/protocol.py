@@ -125,7 +125,9 @@ def _steps_2_and_3(
     _write_tables(folder, setup, step1, step2, assist)
     contacts = None
     if config.device_contacts:
-        contacts = estimate_device_contacts(scenario.robot, scenario.sim, step1.run, step2)
+        contacts = estimate_device_contacts(
+            scenario.robot, scenario.sim, step1.run, step2, search=config.device_contacts_search
+        )
         if "table" in contacts:
             write_timeseries_csv(
                 folder / "device_contacts.csv", contacts.pop("columns"), contacts.pop("table")

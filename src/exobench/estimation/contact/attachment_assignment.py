@@ -25,7 +25,12 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from exobench.estimation.contact.attachment_forces import DeclaredAttachment, attachment_forces
+from exobench.estimation.contact.attachment_forces import (
+    DeclaredAttachment,
+    attachment_columns,
+    attachment_forces,
+    force_columns,
+)
 from exobench.estimation.contact.contact_point import LinkMeshes
 from exobench.estimation.contact.multi_contact import LocatedContact
 from exobench.robot.model import RobotModel
@@ -59,23 +64,13 @@ def _on_one_branch(model: pin.Model, a: int, b: int) -> bool:
     return a in model.supports[b] or b in model.supports[a]
 
 
-def _fitted(
-    robot: RobotModel,
-    data: pin.Data,
-    q: FloatArray,
-    residual: FloatArray,
-    weights: FloatArray,
-    attachments: Sequence[DeclaredAttachment],
-    contacts: Sequence[LocatedContact],
-) -> float:
-    """The whitened cost of the joint fit of ``contacts`` alone (declared links as attached)."""
-    declared = {a.link for a in attachments}
-    held = [a for a in attachments if any(c.link == a.link for c in contacts)]
-    others = [(c.link, c.point_m) for c in contacts if c.link not in declared]
-    left = weights * residual
-    if held or others:
-        fit = attachment_forces(robot, data, q, residual, weights, held, others)
-        left = weights * (residual - fit.explained)
+def _whitened_cost(blocks: list[FloatArray], weights: FloatArray, target: FloatArray) -> float:
+    """What of the whitened residual ``target`` the columns ``blocks`` leave, squared [-]."""
+    if not blocks:
+        return float(target @ target)
+    columns = np.hstack(blocks) * weights[:, None]
+    solution = np.linalg.lstsq(columns, target, rcond=None)[0]
+    left = target - columns @ solution
     return float(left @ left)
 
 
@@ -135,17 +130,34 @@ def assign_attachments(
     ]
     current = list(contacts)
     if any(len(o) > 1 for o in options):
+        # Every hypothesis's columns from one pass of the kinematics: the attachments' at their
+        # anchors, each contact's own at its point.
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        attached = {a.link: attachment_columns(robot, data, a)[1] for a in attachments}
+        own = [
+            None if c.link in declared else force_columns(robot, data, c.link, c.point_m)
+            for c in contacts
+        ]
+        target = weights * residual
         best = np.inf
         for links in itertools.product(*options):
             moved = [link for link, c in zip(links, contacts, strict=True) if link != c.link]
             if len(set(moved)) < len(moved):
                 continue  # two contacts on one declared link: not a hypothesis
-            trial = [replace(c, link=link) for c, link in zip(contacts, links, strict=True)]
-            # Each move earns ``slack``: the declaration decides what the residual leaves open.
-            score = _fitted(robot, data, q, residual, weights, attachments, trial)
-            score -= slack * len(moved)
+            on_declared = [link for link in dict.fromkeys(links) if link in declared]
+            blocks = [attached[link] for link in on_declared]
+            blocks += [
+                b
+                for link, b in zip(links, own, strict=True)
+                if link not in declared and b is not None
+            ]
+            # The joint least squares' whitened cost; each move earns ``slack``: the
+            # declaration decides what the residual leaves open.
+            score = _whitened_cost(blocks, weights, target) - slack * len(moved)
             if score < best:
-                best, current = score, trial
+                best = score
+                current = [replace(c, link=link) for c, link in zip(contacts, links, strict=True)]
     # The forces as before any move: one joint fit of every declared attachment (found or not)
     # and the other contacts at their points.
     others = [(c.link, c.point_m) for c in current if c.link not in declared]

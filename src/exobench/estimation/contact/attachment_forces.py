@@ -127,19 +127,12 @@ def attachment_forces(
     columns: list[FloatArray] = []
     points: list[FloatArray] = []
     for attachment in attachments:
-        frame = robot.frame_id(attachment.link)
-        point = np.asarray(
-            data.oMf[frame].act(np.mean(np.asarray(attachment.anchors_m, dtype=float), axis=0))
-        )
+        point, block = attachment_columns(robot, data, attachment)
         points.append(point)
-        jacobian = _point_jacobian(model, data, frame, point)
-        columns.append(jacobian[:3])
-        if attachment.carries_moment:
-            columns.append(jacobian[3:])
+        columns.append(block)
     for link, point in others:
-        frame = robot.frame_id(link)
-        columns.append(_point_jacobian(model, data, frame, np.asarray(point, dtype=float))[:3])
-    unweighted = np.vstack(columns).T
+        columns.append(force_columns(robot, data, link, point))
+    unweighted = np.hstack(columns)
     stacked = unweighted * weights[:, None]
     solution = np.asarray(np.linalg.lstsq(stacked, residual * weights, rcond=None)[0], float)
     found, k = [], 0
@@ -152,6 +145,32 @@ def attachment_forces(
             k += 3
         found.append(AttachmentForce(attachment.link, point, force, moment))
     return AttachmentFit(found, np.asarray(unweighted @ solution, dtype=float))
+
+
+def attachment_columns(
+    robot: RobotModel, data: pin.Data, attachment: DeclaredAttachment
+) -> tuple[FloatArray, FloatArray]:
+    """An attachment's anchors' mean (world) [m] and its columns of the fit (nv x 3 or 6).
+
+    ``J_pᵀ`` at the mean for its force, and ``J_ωᵀ`` for its moment where it carries one; the
+    kinematics and Jacobians are ``data``'s (``computeJointJacobians``, frame placements).
+    """
+    frame = robot.frame_id(attachment.link)
+    anchors = np.asarray(attachment.anchors_m, dtype=float)
+    point = np.asarray(data.oMf[frame].act(np.mean(anchors, axis=0)))
+    jacobian = _point_jacobian(robot.pinocchio, data, frame, point)
+    block = jacobian if attachment.carries_moment else jacobian[:3]
+    return point, np.ascontiguousarray(block.T)
+
+
+def force_columns(robot: RobotModel, data: pin.Data, link: str, point: FloatArray) -> FloatArray:
+    """A force's columns of the fit at a point of ``link`` (world axes): ``J_pᵀ`` (nv x 3).
+
+    The kinematics and Jacobians are ``data``'s.
+    """
+    frame = robot.frame_id(link)
+    jacobian = _point_jacobian(robot.pinocchio, data, frame, np.asarray(point, dtype=float))
+    return np.ascontiguousarray(jacobian[:3].T)
 
 
 def _point_jacobian(model: pin.Model, data: pin.Data, frame: int, point: FloatArray) -> FloatArray:

@@ -81,6 +81,7 @@ def test_a_bad_contact_config_is_one_line_and_writes_nothing(tmp_path, capsys):
         "contact_three_pushes",
         "contact_lift_push",
         "contact_device_hold",
+        "contact_device_lift",
     ],
 )
 def test_the_shipped_scenarios_touch_their_links_surface(jvrc, name):
@@ -335,6 +336,39 @@ def test_where_the_worn_device_pushes_is_estimated_against_its_straps(tmp_path):
     assert searched["observable_share"] == 0.0
     (blind,) = searched["unobservable"]
     assert blind["WAIST_R_S Fz"] > 0.5 and blind["R_HIP_Y_S Fz"] < -0.3
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("robot", ["g1", "talos"])
+def test_the_worn_devices_links_are_found_on_other_humanoids(tmp_path, robot):
+    """The device hold on G1 and Talos: before `assign_attachments` G1's cuffs were found on
+    the pelvis and the hips' pitch and roll links (0 %, 776-960 % off), Talos's back frame on
+    its head (0 %, 394 % off)."""
+    out = tmp_path / robot
+    config = "examples/contact_device_hold.yaml"
+    assert main(["contact", config, "--robot", robot, "--out", str(out), "--quiet"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert not summary["fell"] and summary["false_positive_s"] <= 0.01
+    # Measured: 100 % of the supported hold on every link, 0.3-0.7 % off.
+    for contact in summary["contacts"]:
+        assert contact["supported_link_accuracy"] >= 0.9, contact
+        assert contact["supported_force_error_share"] <= 0.1, contact
+
+
+@pytest.mark.slow
+def test_where_the_worn_device_pushes_during_the_lift_is_found_by_the_search(tmp_path):
+    """Issue 15 item 4 in motion: the cuffs' pushes, which the moving hips' rows put on the hip
+    rolls' links, found on the thighs once the declaration decides what the residual cannot."""
+    out = tmp_path / "device_lift"
+    assert main(["contact", "examples/contact_device_lift.yaml", "--out", str(out), "--quiet"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert not summary["fell"] and summary["false_positive_s"] <= 0.01
+    # Measured: 100 % of the 4.58 s supported hold on all three links, the forces 1.4-2 % off
+    # (before `assign_attachments`: the cuffs 6 % and 53 % right, 458 % and 8 % off).
+    for contact in summary["contacts"]:
+        assert contact["supported_hold_s"] > 4.0, contact
+        assert contact["supported_link_accuracy"] >= 0.9, contact
+        assert contact["supported_force_error_share"] <= 0.1, contact
 
 
 @pytest.mark.slow

@@ -14,6 +14,7 @@ into its surface (outside the friction cone) is refused.
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -130,6 +131,23 @@ class ScreenedPoint:
     hypothesis: SurfaceHypothesis
 
 
+def _even_samples(mesh: trimesh.Trimesh, count: int) -> tuple[FloatArray, NDArray[np.int64]]:
+    """``count`` points spread evenly on a mesh (fewer on a small link), and their faces.
+
+    trimesh logs a warning when the spacing leaves fewer points than asked, which a small
+    link's mesh always does; fewer is expected here (`LinkSurfaceSamples`), so the warning
+    is not passed on to the user's terminal.
+    """
+    logger = logging.getLogger("trimesh")
+    level = logger.level
+    logger.setLevel(logging.ERROR)
+    try:
+        points, faces = trimesh.sample.sample_surface_even(mesh, count, seed=SAMPLE_SEED)
+    finally:
+        logger.setLevel(level)
+    return np.asarray(points, dtype=float), np.asarray(faces, dtype=np.int64)
+
+
 class LinkSurfaceSamples:
     """Evenly spread points on each candidate link's surface, in its joint's frame.
 
@@ -164,7 +182,7 @@ class LinkSurfaceSamples:
                 raise InvalidParameterError(f"link {link} has no mesh to place contacts on")
             if joint in self.links:
                 continue
-            points, faces = trimesh.sample.sample_surface_even(mesh, per_link, seed=SAMPLE_SEED)
+            points, faces = _even_samples(mesh, per_link)
             points = np.asarray(points, dtype=float)
             selector = point_selector(points)
             self.joints.append(joint)

@@ -44,6 +44,7 @@ from exobench.experiments.contact_run import (
 from exobench.experiments.device_observability import device_observability
 from exobench.experiments.scenario import ScenarioRun
 from exobench.experiments.sensor_table import sensors_from_row
+from exobench.robot.interface import Sensors
 from exobench.robot.model import RobotModel
 from exobench.sim.config import SimConfig
 
@@ -53,15 +54,19 @@ SETTINGS = ContactEstimatorConfig(kind="push", max_contacts=3)
 """The estimator's settings (gain, detector, threshold margin and floor, whitening scales)."""
 
 
+def _readings(robot: RobotModel, table: FloatArray) -> list[Sensors]:
+    """A run's sensor table (`sensor_columns`) as the readings the robot gave."""
+    return [sensors_from_row(robot, row) for row in table]
+
+
 def _front_end(
-    robot: RobotModel, sim: SimConfig, table: FloatArray
+    robot: RobotModel, sim: SimConfig, readings: list[Sensors]
 ) -> tuple[list[BaseState], FloatArray, FloatArray]:
     """The base states, the observer's residuals and the times of a run's readings."""
     base = BaseStateEstimator(robot, SETTINGS.base_state)
     observer = GeneralizedMomentumObserver(
         robot, SETTINGS.observer_gain_per_s, nominal_joint_drives(robot, sim)
     )
-    readings = [sensors_from_row(robot, row) for row in table]
     state = base.reset(readings[0])
     observer.reset(state.q, state.v, readings[0])
     states, residuals = [state], [observer.residual.copy()]
@@ -69,13 +74,13 @@ def _front_end(
         state = base.step(reading)
         states.append(state)
         residuals.append(observer.step(state.q, state.v, reading).copy())
-    return states, np.array(residuals), table[:, 0].copy()
+    return states, np.array(residuals), np.array([reading.time_s for reading in readings])
 
 
 def searched_contacts(
     robot: RobotModel,
     sim: SimConfig,
-    table: FloatArray,
+    readings: list[Sensors],
     thresholds: FloatArray,
     detector: ContactDetectorConfig,
     attachments: tuple[DeclaredAttachment, ...],
@@ -90,7 +95,6 @@ def searched_contacts(
     estimator = ContactEstimator(
         robot, thresholds, settings, drives=nominal_joint_drives(robot, sim)
     )
-    readings = [sensors_from_row(robot, row) for row in table]
     estimates = [estimator.reset(readings[0])]
     estimates += [estimator.step(reading) for reading in readings[1:]]
     return estimates
@@ -120,11 +124,12 @@ def estimate_device_contacts(
     attachments = device_attachments(step1.plant.scene.devices)
     if not attachments:
         return {"skipped": "the device acts through generalized forces only: it has no contacts"}
-    _, free, free_times = _front_end(robot, sim, step2.series)
+    _, free, free_times = _front_end(robot, sim, _readings(robot, step2.series))
     thresholds, detected = contact_free_calibration(robot, free, free_times, SETTINGS)
     detector = ContactDetector(detected)
     weights = residual_weights(SETTINGS.multi, thresholds)
-    states, residuals, times = _front_end(robot, sim, step1.series)
+    readings = _readings(robot, step1.series)
+    states, residuals, times = _front_end(robot, sim, readings)
     data = robot.create_data()
     forces = np.zeros((len(attachments), times.size, 3))
     unexpected = np.zeros(times.size, dtype=bool)
@@ -137,7 +142,7 @@ def estimate_device_contacts(
         rotation = pin.Quaternion(state.q[3:7]).toRotationMatrix()
         unexpected[k] = detector.step(float(times[k]), rotation @ left[:3]).in_contact
     searched = (
-        searched_contacts(robot, sim, step1.series, thresholds, detected, attachments)
+        searched_contacts(robot, sim, readings, thresholds, detected, attachments)
         if search
         else None
     )

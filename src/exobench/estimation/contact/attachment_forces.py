@@ -158,7 +158,7 @@ def attachment_columns(
     frame = robot.frame_id(attachment.link)
     anchors = np.asarray(attachment.anchors_m, dtype=float)
     point = np.asarray(data.oMf[frame].act(np.mean(anchors, axis=0)))
-    jacobian = _point_jacobian(robot.pinocchio, data, frame, point)
+    jacobian = point_jacobian(robot.pinocchio, data, frame, point)
     block = jacobian if attachment.carries_moment else jacobian[:3]
     return point, np.ascontiguousarray(block.T)
 
@@ -169,11 +169,11 @@ def force_columns(robot: RobotModel, data: pin.Data, link: str, point: FloatArra
     The kinematics and Jacobians are ``data``'s.
     """
     frame = robot.frame_id(link)
-    jacobian = _point_jacobian(robot.pinocchio, data, frame, np.asarray(point, dtype=float))
+    jacobian = point_jacobian(robot.pinocchio, data, frame, np.asarray(point, dtype=float))
     return np.ascontiguousarray(jacobian[:3].T)
 
 
-def _point_jacobian(model: pin.Model, data: pin.Data, frame: int, point: FloatArray) -> FloatArray:
+def point_jacobian(model: pin.Model, data: pin.Data, frame: int, point: FloatArray) -> FloatArray:
     """A point's Jacobian: ``v`` to its velocity and to its frame's angular velocity (6 x nv).
 
     The point is fixed to the frame; both in world axes.

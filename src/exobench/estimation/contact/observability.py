@@ -35,6 +35,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from exobench.errors import InvalidParameterError
+from exobench.estimation.contact.attachment_forces import point_jacobian
 from exobench.estimation.contact.surface_samples import tangent_basis
 from exobench.robot.model import RobotModel
 
@@ -168,12 +169,8 @@ def observation_jacobian(
     for contact in contacts:
         point = _vector(contact.point_m, f"{contact.name}'s point")
         force = _vector(contact.force_N, f"{contact.name}'s force")
-        parent = model.frames[robot.frame_id(contact.link)].parentJoint
-        jacobian = pin.getJointJacobian(model, data, parent, pin.LOCAL_WORLD_ALIGNED)
-        angular = np.asarray(jacobian[3:], dtype=float)
-        lever = point - data.oMi[parent].translation
-        # v_p = v_o + ω × (p − o) = v_o − (p − o) × ω.
-        linear = np.asarray(jacobian[:3], dtype=float) - np.cross(lever, angular.T).T
+        jacobian = point_jacobian(model, data, robot.frame_id(contact.link), point)
+        linear, angular = jacobian[:3], jacobian[3:]
         columns.append(linear.T)
         if contact.moment:
             columns.append(angular.T)

@@ -183,7 +183,6 @@ class LinkSurfaceSamples:
             if joint in self.links:
                 continue
             points, faces = _even_samples(mesh, per_link)
-            points = np.asarray(points, dtype=float)
             selector = point_selector(points)
             self.joints.append(joint)
             self.links[joint] = link

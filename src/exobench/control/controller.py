@@ -9,6 +9,9 @@ from __future__ import annotations
 
 from typing import Protocol, runtime_checkable
 
+import numpy as np
+from numpy.typing import NDArray
+
 from exobench.robot.interface import JointCommand, Sensors
 
 
@@ -45,4 +48,18 @@ class PathFollower(Controller, Protocol):
     @property
     def assist_estimate_Nm(self) -> float:
         """The observer's ``τ̂_ast`` at the assisted joint [N·m] (NaN without an observer)."""
+        ...
+
+
+@runtime_checkable
+class OpenLoopController(Controller, Protocol):
+    """A controller whose command depends on the reading's time alone (a playback).
+
+    Its commands for a whole run are known once it is reset, so the loop may hand them to the
+    robot at once (`MujocoPlant.play`); ``step`` gives the same command as
+    ``commands_at([sensors.time_s])[0]``.
+    """
+
+    def commands_at(self, times_s: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The joint position commands at each of ``times_s``, one row each [rad]."""
         ...

@@ -44,13 +44,21 @@ class TrajectoryPlaybackController:
 
     def step(self, sensors: Sensors) -> JointCommand:
         """The recorded angles at the current time."""
+        return JointCommand(positions_rad=self.commands_at(np.array([sensors.time_s]))[0])
+
+    def commands_at(self, times_s: FloatArray) -> FloatArray:
+        """The recorded angles at each of the robot's ``times_s``, one row each [rad].
+
+        Raises:
+            SimulationError: If called before `reset`.
+        """
         if self._offset_s is None:
-            raise SimulationError("TrajectoryPlaybackController.step called before reset")
+            raise SimulationError("TrajectoryPlaybackController called before reset")
         times = self.trajectory.times_s
-        t = min(max(sensors.time_s - self._offset_s, float(times[0])), float(times[-1]))
-        i = min(int(np.searchsorted(times, t, side="right")) - 1, times.size - 2)
-        w = (t - float(times[i])) / float(times[i + 1] - times[i])
+        t = np.clip(np.asarray(times_s, dtype=float) - self._offset_s, times[0], times[-1])
+        i = np.minimum(np.searchsorted(times, t, side="right") - 1, times.size - 2)
+        w = ((t - times[i]) / (times[i + 1] - times[i]))[:, None]
         samples = self.trajectory.positions_rad
-        positions = self.rest.copy()
-        positions[self.index] = (1.0 - w) * samples[i] + w * samples[i + 1]
-        return JointCommand(positions_rad=positions)
+        positions = np.tile(self.rest, (t.size, 1))
+        positions[:, self.index] = (1.0 - w) * samples[i] + w * samples[i + 1]
+        return positions

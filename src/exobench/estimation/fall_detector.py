@@ -107,20 +107,53 @@ class SensorFallDetector:
 
     def step(self, sensors: Sensors) -> FallVerdict:
         """Take a reading; the verdict (latched at the first detection)."""
+        return self.step_values(
+            sensors.time_s,
+            sensors.gyro_rad_s.tolist(),
+            sensors.accelerometer_m_s2.tolist(),
+            sum(float(w.force_N[2]) for w in sensors.foot_wrenches.values()),
+            self.joints_at_limit(sensors.joint_torques_Nm),
+        )
+
+    def joints_at_limit(self, joint_torques_Nm: NDArray[np.float64]) -> NDArray[np.bool_]:
+        """Which joints read at least ``saturation_share`` of their limit (a reading or rows)."""
+        at_limit: NDArray[np.bool_] = np.abs(joint_torques_Nm) >= self._limits_at_share
+        return at_limit
+
+    def step_values(
+        self,
+        time_s: float,
+        gyro_rad_s: list[float],
+        accelerometer_m_s2: list[float],
+        foot_load_N: float,
+        at_limit: NDArray[np.bool_] | None,
+    ) -> FallVerdict:
+        """`step` on a reading's values (a row of a sensor table, say).
+
+        Args:
+            time_s: The reading's time [s].
+            gyro_rad_s: The IMU's angular velocity, three floats [rad/s].
+            accelerometer_m_s2: Its specific force, three floats [m/s²].
+            foot_load_N: The soles' vertical forces summed (sole by sole, in order) [N].
+            at_limit: `joints_at_limit` of the reading's torques (None: no joint is).
+
+        Returns:
+            The verdict (latched at the first detection).
+        """
         c = self.config
-        t = sensors.time_s
+        t = time_s
         dt = max(t - self._time_s, 0.0)
         self._time_s = t
         # Gravity is fixed in the world: in the rotating IMU frame it turns by −ω × up. On
         # 3-vectors, Python floats are faster than NumPy calls (this runs every control step).
         u0, u1, u2 = self._up
-        g0, g1, g2 = sensors.gyro_rad_s.tolist()
+        g0, g1, g2 = gyro_rad_s
         up = [
             u0 - dt * (g1 * u2 - g2 * u1),
             u1 - dt * (g2 * u0 - g0 * u2),
             u2 - dt * (g0 * u1 - g1 * u0),
         ]
-        a0, a1, a2 = sensors.accelerometer_m_s2.tolist()
+        a0, a1, a2 = accelerometer_m_s2
         norm = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
         if 0.5 * G < norm < 1.5 * G:
             gain = min(c.attitude_gain_per_s * dt, 1.0)
@@ -135,7 +168,7 @@ class SensorFallDetector:
         if self.tilt_beyond_start_rad > c.max_tilt_rad:
             self._fall(t, f"the IMU tilted {self.tilt_rad:.2f} rad from the vertical")
             return self.verdict
-        load = sum(float(w.force_N[2]) for w in sensors.foot_wrenches.values())
+        load = foot_load_N
         if self.weight_N > 0.0 and load < c.min_foot_load_share * self.weight_N:
             if self._unloaded_since is None:
                 self._unloaded_since = t
@@ -145,9 +178,8 @@ class SensorFallDetector:
                 return self.verdict
         else:
             self._unloaded_since = None
-        at_limit = np.abs(sensors.joint_torques_Nm) >= self._limits_at_share
         since = self._saturated_since
-        if not at_limit.any():
+        if at_limit is None or not at_limit.any():
             if self._any_saturated:
                 since.fill(np.nan)
                 self._any_saturated = False

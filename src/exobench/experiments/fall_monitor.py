@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import numpy as np
+from numpy.typing import NDArray
+
 from exobench.control.controller import Controller
 from exobench.estimation.fall_detector import FallDetectorConfig, G, SensorFallDetector
 from exobench.experiments.recorder import Recorder
+from exobench.experiments.sensor_table import sensor_columns
 from exobench.robot.interface import FallVerdict, Sensors
 from exobench.robot.model import RobotModel
 
@@ -23,6 +27,12 @@ class FallMonitor(Recorder):
         self.detector = SensorFallDetector(
             weight, robot.joint_effort_limits(), robot.joint_names, config
         )
+        columns = sensor_columns(robot)
+        first = columns.index(f"jointTorques_{robot.joint_names[0]}_Nm")
+        self._torques = slice(first, first + robot.n_joints)
+        self._loads = [columns.index(f"{side}FootWrench_fz_N") for side in robot.soles]
+        self._gyro = [columns.index(f"baseGyro_{a}_rad_s") for a in "xyz"]
+        self._accelerometer = [columns.index(f"baseAccelerometer_{a}_m_s2") for a in "xyz"]
 
     @property
     def verdict(self) -> FallVerdict:
@@ -36,3 +46,21 @@ class FallMonitor(Recorder):
     def after_command(self, k: int, sensors: Sensors, controller: Controller) -> None:
         """Take the reading at the end of period ``k``."""
         self.detector.step(sensors)
+
+    def take_rows(self, table: NDArray[np.float64]) -> None:
+        """`after_command` for each row of a sensor table (`sensor_columns`), in order."""
+        detector = self.detector
+        loads, gyro, accelerometer = self._loads, self._gyro, self._accelerometer
+        # The torque limits over the whole table at once; the rest reading by reading, in
+        # floats, as `SensorFallDetector.step` takes them.
+        at_limit = detector.joints_at_limit(table[:, self._torques])
+        any_at_limit: list[bool] = np.asarray(at_limit.any(axis=1)).tolist()
+        for k, values in enumerate(table.tolist()):
+            detector.step_values(
+                values[0],
+                [values[i] for i in gyro],
+                [values[i] for i in accelerometer],
+                # Summed sole by sole, as `SensorFallDetector.step` sums a reading's.
+                sum(values[i] for i in loads),
+                at_limit[k] if any_at_limit[k] else None,
+            )

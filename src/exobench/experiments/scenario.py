@@ -17,11 +17,12 @@ from typing import Generic, Protocol, TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
-from exobench.control.controller import Controller
+from exobench.control.controller import Controller, OpenLoopController
 from exobench.control.posture_hold import PostureHoldController
 from exobench.devices import DeviceConfig, build_device
 from exobench.experiments.control_loop import LoopTiming, run_control_loop
 from exobench.experiments.fall_monitor import FallMonitor
+from exobench.experiments.open_loop_run import run_open_loop
 from exobench.experiments.recorder import Recorder
 from exobench.experiments.sensor_recorder import SensorRecorder
 from exobench.robot.interface import FallVerdict
@@ -258,12 +259,19 @@ def run_scenario(
         The plant after the run, the sensor table and the loop's timing.
     """
     plant = plant if plant is not None else scenario.build_plant()
-    sensors = SensorRecorder()
     monitor = FallMonitor(scenario.robot)
+    controller = scenario.controller
+    periods = scenario.steps if steps is None else steps
+    if not recorders and isinstance(controller, OpenLoopController) and plant.plays_compiled:
+        # A playback's commands are known once it is reset: played in compiled code, with the
+        # same readings and truth as the loop's (`run_open_loop`).
+        table, timing = run_open_loop(plant, controller, periods, monitor, label, show_progress)
+        return ScenarioRun(plant, table, timing, monitor.verdict)
+    sensors = SensorRecorder()
     timing = run_control_loop(
         plant,
-        scenario.controller,
-        scenario.steps if steps is None else steps,
+        controller,
+        periods,
         (sensors, monitor, *recorders),
         label,
         show_progress,

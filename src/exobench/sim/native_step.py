@@ -48,3 +48,5 @@ mj_step: Any = types.ExternalFunction("mj_step", _STEP_SIGNATURE)
 mj_step1: Any = types.ExternalFunction("mj_step1", _STEP_SIGNATURE)
 #: ``void mj_step2(const mjModel* m, mjData* d)``: actuation, acceleration, integration.
 mj_step2: Any = types.ExternalFunction("mj_step2", _STEP_SIGNATURE)
+#: ``void mj_forward(const mjModel* m, mjData* d)``: every stage and sensor, no integration.
+mj_forward: Any = types.ExternalFunction("mj_forward", _STEP_SIGNATURE)

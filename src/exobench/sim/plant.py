@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import mujoco
 import numpy as np
@@ -19,6 +20,7 @@ from exobench.sim.ground_truth import GroundTruthLog, RowLog
 from exobench.sim.joint_servo import JointServo
 from exobench.sim.mujoco_messages import last_warning, route_mujoco_warnings
 from exobench.sim.physics_substeps import PeriodArguments, servo_substeps
+from exobench.sim.planned_periods import planned_periods
 from exobench.sim.scene import Scene
 from exobench.sim.sensor_noise import SensorNoise
 from exobench.sim.torque_sensing import MotorCurrentTorqueSensing
@@ -53,6 +55,30 @@ def _addresses(starts: list[int]) -> slice | IntArray:
     elif starts:
         return slice(starts[0], starts[0] + 1)
     return np.array(starts, dtype=np.int64)
+
+
+_INSTABILITIES = (
+    int(mujoco.mjtWarning.mjWARN_BADQPOS),
+    int(mujoco.mjtWarning.mjWARN_BADQVEL),
+    int(mujoco.mjtWarning.mjWARN_BADQACC),
+)
+"""MuJoCo's warnings of a state it found unstable (and reset, unless told not to)."""
+
+
+def _diverged(time_s: float) -> SimulationError:
+    """The error that ends a run whose state diverged near ``time_s``, naming MuJoCo's warning."""
+    said = last_warning()
+    return SimulationError(
+        f"the simulation diverged at t = {time_s:.3f} s" + (f" (MuJoCo: {said})" if said else ""),
+        hint="lower the servo gains or the physics time step",
+    )
+
+
+def _lost_clock(kernel_s: float, mujoco_s: float) -> SimulationError:
+    return SimulationError(
+        f"the compiled physics loop lost MuJoCo's clock ({kernel_s} s against {mujoco_s} s)",
+        hint="this is a bug in exobench: please report it with the config that ran",
+    )
 
 
 class MujocoPlant:
@@ -123,6 +149,8 @@ class MujocoPlant:
         self._derived = (d.xpos, d.xquat, d.subtree_com, d.cfrc_ext)
         self._plates = np.array(self.truth.plate_bodies, dtype=np.int64)
         self._pointers = (self.model._address, d._address)
+        # A live view of MuJoCo's warning counters (``mjData.warning[i].number``).
+        self._warning_counts = d.warning.number
         self._servo_indices = self.servo.indices
         self._imu = {
             name: scene.sensor_slice(name)
@@ -188,6 +216,7 @@ class MujocoPlant:
         for device in self.scene.devices:
             device.reset(self.data)
         self._forward()
+        self._unstable_seen = self._instabilities()
         if settle_s > 0:
             self._settle(settle_s)
         self.noise.reset()
@@ -240,7 +269,7 @@ class MujocoPlant:
                 self._physics_step(1.0)
         data.time = 0.0
         self._forward()
-        if not np.all(np.isfinite(data.qpos)):
+        if not np.all(np.isfinite(data.qpos)) or self._instabilities() > self._unstable_seen:
             raise SimulationError(
                 "the start posture diverged while settling",
                 hint="check the start posture and the servo gains",
@@ -284,20 +313,148 @@ class MujocoPlant:
                 f"got shape {targets.shape}"
             )
         self.servo.set_target(targets, self.control_period_s)
+        start_s = float(self.data.time)
         if self._compiled:
             self._compiled_period(self._substeps, self.record_truth)
         else:
             self._python_period()
         # Bring sensors and derived quantities to the state reached, so that read() reports now.
         self._forward()
-        # A non-finite coordinate makes the sum non-finite (one reduction, every period).
-        if not math.isfinite(self._state[0].sum()):
-            said = last_warning()
+        # A non-finite coordinate makes the sum non-finite (one reduction, every period); a
+        # state MuJoCo found unstable it has reset, which only its warnings tell.
+        if not math.isfinite(self._state[0].sum()) or self._unstable():
+            raise _diverged(start_s)
+
+    def _instabilities(self) -> int:
+        """How many times MuJoCo found the state unstable so far."""
+        counts = self._warning_counts
+        return int(sum(counts[w] for w in _INSTABILITIES))
+
+    def _unstable(self) -> bool:
+        """Whether MuJoCo found the state unstable since the last call (or the reset)."""
+        seen = self._instabilities()
+        if seen == self._unstable_seen:
+            return False
+        self._unstable_seen = seen
+        return True
+
+    @property
+    def plays_compiled(self) -> bool:
+        """Whether `play` can run: the compiled loop, and no device in the physics step."""
+        return self._compiled and not self.scene.devices
+
+    def period_times(self, periods: int) -> FloatArray:
+        """``data.time`` at the start of each of the next ``periods`` control periods [s].
+
+        Counted as MuJoCo counts (``time += timestep`` per physics step), so they are the
+        times the readings will carry.
+        """
+        times = np.empty(periods)
+        time_s, dt = float(self.data.time), float(self.model.opt.timestep)
+        for k in range(periods):
+            times[k] = time_s
+            for _ in range(self._substeps):
+                time_s += dt
+        return times
+
+    def play(self, targets: FloatArray, advance: Callable[[int], None] | None = None) -> FloatArray:
+        """`command` each row of ``targets``, one per control period, `read` after each.
+
+        What as many ``command(...)`` then ``read()`` calls do, bit for bit, without returning
+        to Python between the periods (`planned_periods`, one call per second of simulated
+        time): for commands known before the run, as a playback's are.
+
+        Args:
+            targets: (periods x joints) joint position targets [rad].
+            advance: Called after each batch of periods with how many it ran (progress).
+
+        Returns:
+            (periods x channels) the readings after each period, noise and torque sensing
+            applied, in `Sensors` field order (time, positions, velocities, torques, each
+            sole's force and moment in `Sensors.foot_wrenches` order, gyro, accelerometer).
+
+        Raises:
+            SimulationError: If the commands are not finite angles, the plant cannot play
+                (`plays_compiled`), or the state becomes non-finite.
+        """
+        robot = self.scene.robot
+        n = robot.n_joints
+        targets = np.ascontiguousarray(targets, dtype=float)
+        if targets.ndim != 2 or targets.shape[1] != n or not np.isfinite(targets).all():
             raise SimulationError(
-                f"the simulation diverged at t = {self.data.time:.3f} s"
-                + (f" (MuJoCo: {said})" if said else ""),
-                hint="lower the servo gains or the physics time step",
+                f"planned joint commands must be rows of {n} finite angles, "
+                f"got shape {targets.shape}"
             )
+        if not self.plays_compiled:
+            raise SimulationError(
+                "this plant cannot play planned commands (a device acts in its physics step, "
+                "or the compiled loop is off)",
+                hint="run the periods one by one with command() and read()",
+            )
+        model, data, servo = self.model, self.data, self.servo
+        # The ramp's arrays are the kernel's to update in place: copies, never the caller's.
+        law = (
+            servo.target.copy(),
+            servo.target.copy(),
+            servo.velocity_reference.copy(),
+            *servo.law[3:],
+        )
+        periods = len(targets)
+        raw = np.empty((periods, model.nsensordata))
+        times = np.empty(periods)
+        period_s = self.control_period_s
+        batch = max(round(1.0 / period_s), 1)
+        done = 0
+        while done < periods:
+            start, end = done, min(done + batch, periods)
+            if self.record_truth:
+                buffer, first = self.truth.reserve((end - start) * self._substeps)
+            else:
+                buffer, first = np.zeros((0, 0)), -1
+            evaluated, self._evaluated = self._evaluated, False
+            start_s = float(data.time)
+            ran = planned_periods(
+                *self._pointers,
+                (self._substeps, evaluated, float(data.time), float(model.opt.timestep)),
+                period_s,
+                targets[start:end],
+                law,
+                self._servo_indices,
+                self._state,
+                (buffer, first, bool(self.scene.free_joint), self.truth.root_body, self._plates),
+                self._derived,
+                data.sensordata,
+                raw[start:end],
+                times[start:end],
+            )
+            self._evaluated = True
+            done = start + ran
+            if ran < end - start or self._unstable():
+                # Where in the batch MuJoCo reset an unstable state, its clock no longer says.
+                raise _diverged(float(times[done - 1]) if ran < end - start else start_s)
+            if times[done - 1] != data.time:
+                raise _lost_clock(float(times[done - 1]), float(data.time))
+            if advance is not None:
+                advance(ran)
+        servo.previous, servo.target, servo.velocity_reference = law[0], law[1], law[2]
+        return self._readings(raw, times)
+
+    def _readings(self, raw: FloatArray, times: FloatArray) -> FloatArray:
+        """`read` of many sensor blocks: noise, then torque sensing, per reading in order."""
+        n = self.scene.robot.n_joints
+        parts = [times[:, None], raw[:, self._pos], raw[:, self._vel], raw[:, self._tau]]
+        for force, torque in self._ft.values():
+            # The ground's reaction on the robot (see `read`).
+            parts += [-raw[:, force], -raw[:, torque]]
+        zero = np.zeros((len(raw), 3))
+        gyro, accel = self._imu.get("base_gyro"), self._imu.get("base_accelerometer")
+        parts += [raw[:, gyro] if gyro else zero, raw[:, accel] if accel else zero]
+        table = np.hstack(parts)
+        self.noise.apply_rows(table[:, 1:], n, len(self._ft))
+        if self.torque_sensing.enabled:
+            torques = slice(1 + 2 * n, 1 + 3 * n)
+            table[:, torques] = self.torque_sensing.torques(table[:, torques])
+        return table
 
     def _compiled_period(self, substeps: int, record: bool) -> None:
         """``substeps`` physics steps in one compiled call (`servo_substeps` or the device's).
@@ -341,10 +498,10 @@ class MujocoPlant:
             )
         # MuJoCo advances time by one addition per step, as the kernel counts it.
         if time_s != data.time:
-            raise SimulationError(
-                f"the compiled physics loop lost MuJoCo's clock ({time_s} s against {data.time} s)",
-                hint="this is a bug in exobench: please report it with the config that ran",
-            )
+            # MuJoCo resets a state it finds unstable, its clock with it.
+            if self._unstable():
+                raise _diverged(time_s - substeps * float(model.opt.timestep))
+            raise _lost_clock(time_s, float(data.time))
 
     def _python_period(self) -> None:
         """One control period, each physics step called from Python."""

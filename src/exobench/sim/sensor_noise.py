@@ -49,6 +49,41 @@ class SensorNoise:
             return value
         return np.asarray(value + self.rng.normal(0.0, std, size=value.shape), dtype=float)
 
+    def column_std(self, n_joints: int, n_soles: int) -> np.ndarray:
+        """Each channel's standard deviation in `Sensors` field order (``time_s`` left out).
+
+        The order `apply` draws in: positions, velocities, torques, each sole's force and
+        moment, gyro, accelerometer.
+        """
+        c = self.config
+        per_sole = [c.force_N] * 3 + [c.moment_Nm] * 3
+        return np.array(
+            [c.encoder_rad] * n_joints
+            + [c.joint_velocity_rad_s] * n_joints
+            + [c.joint_torque_Nm] * n_joints
+            + per_sole * n_soles
+            + [c.gyro_rad_s] * 3
+            + [c.accelerometer_m_s2] * 3
+        )
+
+    def apply_rows(self, values: np.ndarray, n_joints: int, n_soles: int) -> None:
+        """`apply` on many readings at once, in place: the same draws, in the same order.
+
+        Args:
+            values: (readings x channels) clean readings in `column_std`'s order, one row per
+                reading in the order they were taken; noise is added in place.
+            n_joints: Joints of the robot.
+            n_soles: Soles with an F/T sensor.
+        """
+        if self._silent or not len(values):
+            return
+        std = self.column_std(n_joints, n_soles)
+        noisy = std > 0.0
+        # One reading draws channel after channel, readings one after another: the rows of one
+        # block in C order. ``normal(0, σ)`` is ``0 + σ z`` of the same standard normal ``z``.
+        draws = self.rng.standard_normal(size=(len(values), int(noisy.sum())))
+        values[:, noisy] = values[:, noisy] + (0.0 + std[noisy] * draws)
+
     def apply(self, sensors: Sensors) -> Sensors:
         """A copy of ``sensors`` with noise added to every enabled channel."""
         if self._silent:

@@ -50,8 +50,12 @@ class MotorCurrentTorqueSensing:
         """``sensors`` with the torque readings offset and quantized."""
         if not self.enabled:
             return sensors
-        tau = sensors.joint_torques_Nm + self.bias_Nm
+        return replace(sensors, joint_torques_Nm=self.torques(sensors.joint_torques_Nm))
+
+    def torques(self, torques_Nm: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Joint torque readings offset and quantized (one reading, or one per row) [N·m]."""
+        tau = torques_Nm + self.bias_Nm
         step = self.config.quantization_Nm
         if step > 0:
             tau = np.round(tau / step) * step
-        return replace(sensors, joint_torques_Nm=np.asarray(tau, dtype=float))
+        return np.asarray(tau, dtype=float)

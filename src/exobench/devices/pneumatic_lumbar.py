@@ -148,6 +148,13 @@ class PneumaticLumbarDevice(SimulatedDevice):
             self.hinge_torques,
         )
         self._views: tuple[mujoco.MjData | None, DeviceData | None] = (None, None)
+        self._period_inputs: tuple[FloatArray, NDArray[np.bool_], FloatArray, NDArray[np.bool_]]
+        self._period_inputs = (
+            np.empty((0, 0, 0)),
+            np.empty(0, dtype=np.bool_),
+            np.empty(0),
+            np.empty((0, 2), dtype=np.bool_),
+        )
 
     @property
     def acting_pressure_Pa(self) -> float:
@@ -279,14 +286,26 @@ class PneumaticLumbarDevice(SimulatedDevice):
         the time step as MuJoCo advances it.
         """
         substeps, _, time_s, timestep_s = period.clock
-        gains = np.empty((substeps, *self.mechanism.gain_table.shape))
-        valve = np.empty(substeps, dtype=np.bool_)
-        leak = np.empty(substeps)
-        failed = np.empty((substeps, 2), dtype=np.bool_)
-        for k in range(substeps):
-            valve[k], leak[k], failed[k] = self._step_inputs(time_s)
-            gains[k] = self.mechanism.gain_table
-            time_s = time_s + timestep_s
+        gains, valve, leak, failed = self._period_inputs
+        if valve.size != substeps:
+            # Allocated once per period length, then refilled in place (the kernel only reads).
+            gains = np.empty((substeps, *self.mechanism.gain_table.shape))
+            gains[:] = self.mechanism.gain_table
+            valve = np.empty(substeps, dtype=np.bool_)
+            leak = np.zeros(substeps)
+            failed = np.zeros((substeps, 2), dtype=np.bool_)
+            self._period_inputs = (gains, valve, leak, failed)
+        if self.config.faults:
+            for k in range(substeps):
+                valve[k], leak[k], failed[k] = self._step_inputs(time_s)
+                gains[k] = self.mechanism.gain_table
+                time_s = time_s + timestep_s
+        else:
+            # Without faults only the switch moves: no leak, no failure, the straps' own gains.
+            schedule = self.config.schedule
+            for k in range(substeps):
+                valve[k] = schedule.is_on(time_s)
+                time_s = time_s + timestep_s
         end_s, pressure = pneumatic_substeps(
             *period.pointers,
             period.clock,

@@ -1,4 +1,4 @@
-"""`FallMonitor`: the sensor-based fall detector run alongside the controller, every period."""
+"""`FallMonitor`: the sensor-based fall detector over a run's readings, every period."""
 
 from __future__ import annotations
 
@@ -8,13 +8,16 @@ from numpy.typing import NDArray
 from exobench.control.controller import Controller
 from exobench.estimation.fall_detector import FallDetectorConfig, G, SensorFallDetector
 from exobench.experiments.recorder import Recorder
-from exobench.experiments.sensor_table import sensor_columns
+from exobench.experiments.sensor_table import sensor_columns, sensors_from_row
 from exobench.robot.interface import FallVerdict, Sensors
 from exobench.robot.model import RobotModel
 
 
 class FallMonitor(Recorder):
     """Feeds every reading to a `SensorFallDetector` for the robot (loads included).
+
+    Beside the controller (a `Recorder`), or over a run's sensor table afterwards (`judge`):
+    the detector only reads, so both give the same verdict.
 
     Args:
         robot: The robot model (its mass and effort limits).
@@ -27,6 +30,7 @@ class FallMonitor(Recorder):
         self.detector = SensorFallDetector(
             weight, robot.joint_effort_limits(), robot.joint_names, config
         )
+        self._robot = robot
         columns = sensor_columns(robot)
         first = columns.index(f"jointTorques_{robot.joint_names[0]}_Nm")
         self._torques = slice(first, first + robot.n_joints)
@@ -46,6 +50,16 @@ class FallMonitor(Recorder):
     def after_command(self, k: int, sensors: Sensors, controller: Controller) -> None:
         """Take the reading at the end of period ``k``."""
         self.detector.step(sensors)
+
+    def judge(self, table: NDArray[np.float64]) -> FallVerdict:
+        """The verdict of a whole run's sensor table (`sensor_columns`; its first row the start).
+
+        Raises:
+            InvalidParameterError: If the rows are not this robot's sensor rows.
+        """
+        self.detector.reset(sensors_from_row(self._robot, table[0]))
+        self.take_rows(table[1:])
+        return self.verdict
 
     def take_rows(self, table: NDArray[np.float64]) -> None:
         """`after_command` for each row of a sensor table (`sensor_columns`), in order."""

@@ -3,8 +3,8 @@
 A playback's command depends on the reading's time alone (`OpenLoopController`), and the times
 of the readings are MuJoCo's clock, known in advance. The whole run's commands are then planned
 after the first reading and the plant plays them in compiled code (`MujocoPlant.play`), which
-costs a fraction of returning to Python every period; the readings, the truth and the fall
-verdict are those `run_control_loop` gives, bit for bit (the tests compare the two).
+costs a fraction of returning to Python every period; the readings and the truth are those
+`run_control_loop` gives, bit for bit (the tests compare the two).
 """
 
 from __future__ import annotations
@@ -16,7 +16,6 @@ from numpy.typing import NDArray
 
 from exobench.control.controller import OpenLoopController
 from exobench.experiments.control_loop import LoopTiming
-from exobench.experiments.fall_monitor import FallMonitor
 from exobench.experiments.progress import progress_bar
 from exobench.experiments.sensor_table import sensor_row
 from exobench.sim.plant import MujocoPlant
@@ -28,7 +27,6 @@ def run_open_loop(
     plant: MujocoPlant,
     controller: OpenLoopController,
     steps: int,
-    monitor: FallMonitor,
     label: str = "run",
     show_progress: bool = True,
 ) -> tuple[FloatArray, LoopTiming]:
@@ -38,7 +36,6 @@ def run_open_loop(
         plant: The simulated robot; it must play (`MujocoPlant.plays_compiled`).
         controller: The playback.
         steps: Number of control periods.
-        monitor: The fall monitor, fed every reading after the first.
         label: Label of the progress bar.
         show_progress: Show the progress bar.
 
@@ -48,7 +45,6 @@ def run_open_loop(
     """
     sensors = plant.read()
     controller.reset(sensors)
-    monitor.start(sensors, controller)
     start = time.perf_counter()
     commands = controller.commands_at(plant.period_times(steps))
     planning_us = (time.perf_counter() - start) * 1e6
@@ -60,6 +56,5 @@ def run_open_loop(
 
         readings = plant.play(commands, advanced)
     table = np.vstack([sensor_row(sensors), readings])
-    monitor.take_rows(table[1:])
     wall_s = time.perf_counter() - start
     return table, LoopTiming(wall_s, (planning_us / max(steps, 1),) * steps)

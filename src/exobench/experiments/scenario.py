@@ -259,21 +259,18 @@ def run_scenario(
         The plant after the run, the sensor table and the loop's timing.
     """
     plant = plant if plant is not None else scenario.build_plant()
-    monitor = FallMonitor(scenario.robot)
     controller = scenario.controller
     periods = scenario.steps if steps is None else steps
     if not recorders and isinstance(controller, OpenLoopController) and plant.plays_compiled:
         # A playback's commands are known once it is reset: played in compiled code, with the
         # same readings and truth as the loop's (`run_open_loop`).
-        table, timing = run_open_loop(plant, controller, periods, monitor, label, show_progress)
-        return ScenarioRun(plant, table, timing, monitor.verdict)
-    sensors = SensorRecorder()
-    timing = run_control_loop(
-        plant,
-        controller,
-        periods,
-        (sensors, monitor, *recorders),
-        label,
-        show_progress,
-    )
-    return ScenarioRun(plant, sensors.table(), timing, monitor.verdict)
+        table, timing = run_open_loop(plant, controller, periods, label, show_progress)
+    else:
+        sensors = SensorRecorder()
+        timing = run_control_loop(
+            plant, controller, periods, (sensors, *recorders), label, show_progress
+        )
+        table = sensors.table()
+    # The fall detector only reads: over the table, at a fifth of its cost reading by reading
+    # inside the loop, with the same verdict.
+    return ScenarioRun(plant, table, timing, FallMonitor(scenario.robot).judge(table))

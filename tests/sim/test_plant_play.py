@@ -13,11 +13,14 @@ from exobench.devices import build_device
 from exobench.devices.config import PassiveElasticConfig
 from exobench.errors import SimulationError
 from exobench.experiments.sensor_table import sensor_row
+from exobench.robot.bundled_robots import robot_description
 from exobench.robot.interface import JointCommand
+from exobench.robot.model import load_robot_model
 from exobench.robot.standing_posture import solve_standing_posture
 from exobench.sim.config import NoiseConfig, SimConfig, TorqueSensingConfig
 from exobench.sim.plant import MujocoPlant
 from exobench.sim.scene import build_scene
+from tests.robot.test_bundled_robots import _needs_provider
 
 NOISY = SimConfig(
     noise=NoiseConfig(
@@ -139,3 +142,28 @@ def test_a_state_mujoco_finds_unstable_ends_the_run_as_a_divergence(jvrc, played
         else:
             for _ in range(5):
                 plant.command(JointCommand(posture.joint_positions))
+
+
+def test_a_plant_that_logs_no_truth_plays_the_same_and_logs_none(jvrc):
+    posture = solve_standing_posture(jvrc)
+    targets = _sway(posture.joint_positions, 80)
+    stepped = MujocoPlant(build_scene(jvrc), posture.q, record_truth=False)
+    played = MujocoPlant(build_scene(jvrc), posture.q, record_truth=False)
+    np.testing.assert_array_equal(played.play(targets), _stepped(stepped, targets))
+    assert len(played.truth) == 0 and len(stepped.truth) == 0
+    for a, b in zip(_state(played), _state(stepped), strict=True):
+        np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize("name", ["talos", "g1"])
+def test_other_robots_play_as_they_step(name):
+    # Their sensor blocks lie otherwise (other joints, other soles' addresses).
+    _needs_provider(name)
+    robot = load_robot_model(robot_description(name))
+    posture = solve_standing_posture(robot)
+    targets = _sway(posture.joint_positions, 60)
+    stepped = MujocoPlant(build_scene(robot, NOISY), posture.q)
+    played = MujocoPlant(build_scene(robot, NOISY), posture.q)
+    np.testing.assert_array_equal(sensor_row(played.read()), sensor_row(stepped.read()))
+    np.testing.assert_array_equal(played.play(targets), _stepped(stepped, targets))
+    np.testing.assert_array_equal(played.truth.as_array(), stepped.truth.as_array())

@@ -64,17 +64,23 @@ class FallMonitor(Recorder):
     def take_rows(self, table: NDArray[np.float64]) -> None:
         """`after_command` for each row of a sensor table (`sensor_columns`), in order."""
         detector = self.detector
-        loads, gyro, accelerometer = self._loads, self._gyro, self._accelerometer
-        # The torque limits over the whole table at once; the rest reading by reading, in
-        # floats, as `SensorFallDetector.step` takes them.
+        # The columns the detector reads, as Python floats once for the whole table (a row's
+        # floats cost more than its step); the torque limits over the whole table at once.
+        times = table[:, 0].tolist()
+        gyro = table[:, self._gyro].tolist()
+        accelerometer = table[:, self._accelerometer].tolist()
+        # Summed sole by sole from 0, as `SensorFallDetector.step` sums a reading's.
+        load = np.zeros(len(table))
+        for column in self._loads:
+            load = load + table[:, column]
+        loads = load.tolist()
         at_limit = detector.joints_at_limit(table[:, self._torques])
         any_at_limit: list[bool] = np.asarray(at_limit.any(axis=1)).tolist()
-        for k, values in enumerate(table.tolist()):
+        for k, time_s in enumerate(times):
             detector.step_values(
-                values[0],
-                [values[i] for i in gyro],
-                [values[i] for i in accelerometer],
-                # Summed sole by sole, as `SensorFallDetector.step` sums a reading's.
-                sum(values[i] for i in loads),
+                time_s,
+                gyro[k],
+                accelerometer[k],
+                loads[k],
                 at_limit[k] if any_at_limit[k] else None,
             )

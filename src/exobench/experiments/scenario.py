@@ -271,6 +271,6 @@ def run_scenario(
             plant, controller, periods, (sensors, *recorders), label, show_progress
         )
         table = sensors.table()
-    # The fall detector only reads: over the table, at a fifth of its cost reading by reading
+    # The fall detector only reads: over the table, at less than half its cost reading by reading
     # inside the loop, with the same verdict.
     return ScenarioRun(plant, table, timing, FallMonitor(scenario.robot).judge(table))

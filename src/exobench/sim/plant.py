@@ -304,7 +304,8 @@ class MujocoPlant:
         """Set the servo targets and integrate one control period.
 
         Raises:
-            SimulationError: If the state becomes non-finite.
+            SimulationError: If the state diverges (a coordinate not finite, or a state MuJoCo
+                found unstable and reset).
         """
         targets = np.asarray(command.positions_rad, dtype=float)
         if targets.shape != (self.scene.robot.n_joints,) or not np.isfinite(targets).all():
@@ -375,7 +376,8 @@ class MujocoPlant:
 
         Raises:
             SimulationError: If the commands are not finite angles, the plant cannot play
-                (`plays_compiled`), or the state becomes non-finite.
+                (`plays_compiled`), or the state diverges (a coordinate not finite, or a state
+                MuJoCo found unstable and reset).
         """
         robot = self.scene.robot
         n = robot.n_joints

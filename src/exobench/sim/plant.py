@@ -417,7 +417,7 @@ class MujocoPlant:
             start_s = float(data.time)
             ran = planned_periods(
                 *self._pointers,
-                (self._substeps, evaluated, float(data.time), float(model.opt.timestep)),
+                (self._substeps, evaluated, start_s, float(model.opt.timestep)),
                 period_s,
                 targets[start:end],
                 law,
